@@ -93,3 +93,19 @@ def test_linearize_reports_ranks(capsys):
     assert d["controllable_rank"] == 4 and d["observable_rank"] == 4
     d = run_json(capsys, "linearize", "reaction-wheel")
     assert d["controllable_rank"] == 3
+
+
+def test_negative_list_values_are_values_not_flags(capsys):
+    """`--poles -1,-2` (no '=') is the option's value, for every subcommand's parser."""
+    import json
+
+    assert main(["design", "--num", "1", "--den", "1 0 -4", "--method", "place",
+                 "--poles", "-2,-3", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    poles = sorted(p[0] for p in out["closed_loop_poles"])
+    assert poles == pytest.approx([-3.0, -2.0])
+    assert main(["stepinfo", "--num", "-1,2", "--den", "1 3 2", "--json"]) == 0
+    info = json.loads(capsys.readouterr().out)
+    # G(s) = (-s + 2)/(s^2 + 3 s + 2): DC gain 1, an undershoot from the RHP zero
+    assert info["SettlingMax"] == pytest.approx(1.0, abs=1e-3)
+    assert info["Undershoot"] > 0

@@ -44,7 +44,9 @@ examples:
 
 def build_parser() -> argparse.ArgumentParser:
     """Build the argument parser with every registered subcommand."""
-    parser = argparse.ArgumentParser(
+    from .commands._common import Parser
+
+    parser = Parser(
         prog="pendulab",
         description="Model, linearize, design and simulate inverted pendulums.",
         epilog=EPILOG,

@@ -5,8 +5,25 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import re
 import sys
 from typing import Any
+
+#: a token that starts like a negative number is a value, never an option: ``--poles -1,-2``,
+#: ``--aux-poles -0.5,-0.2``, ``--Q -1,1,1,1``, ``--num -1,2``, ``--fix-ki -0.1``, ``-3+2j``
+_NEGATIVE_VALUE = re.compile(r"^-\.?\d")
+
+
+class Parser(argparse.ArgumentParser):
+    """``argparse.ArgumentParser`` for pendulab: negative numbers and lists that start with one
+    are values of the preceding option (argparse alone takes ``-1,-2`` for an unknown flag).
+
+    Subparsers created from it are of the same class, so every subcommand behaves the same.
+    """
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
+        self._negative_number_matcher = _NEGATIVE_VALUE
 
 
 def add_plant_args(parser: argparse.ArgumentParser, *, positional: bool = True) -> None:
