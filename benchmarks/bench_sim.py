@@ -135,7 +135,7 @@ def bench_single_run(sc) -> dict:
 def bench_sweep(sc, trials: int) -> dict:
     from dask.distributed import Client, LocalCluster
 
-    from pendulab.sim import layout as L
+    from pendulab import layout as L
     from pendulab.sim.engine import pack
     from pendulab.sim.kernels import kernel_module
     from pendulab.sim.sweep import sample_trials, sweep

@@ -85,7 +85,8 @@ def test_large_sample_time_warns_in_one_line(capsys):
     rc = main(["design", "cartpole", "--method", "dlqr", "--dt", "0.5"])
     err = capsys.readouterr().err
     assert rc == 0
-    assert "warning: dt = 0.5 s is large" in err and len(err.strip().splitlines()) == 1
+    assert "warning: sample time 500 ms is slow for the unstable pole" in err
+    assert len(err.strip().splitlines()) == 1
 
 
 def test_linearize_reports_ranks(capsys):

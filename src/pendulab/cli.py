@@ -62,16 +62,40 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _flag_owners(parser: argparse.ArgumentParser, extra: list[str]) -> str:
+    """`` (--poles is a flag of: design place)`` for flags another subcommand owns."""
+    owners: dict[str, list[str]] = {}
+
+    def walk(p: argparse.ArgumentParser, path: str) -> None:
+        for act in p._actions:  # noqa: SLF001 - argparse has no public walk
+            if isinstance(act, argparse._SubParsersAction):  # noqa: SLF001
+                for name, child in act.choices.items():
+                    walk(child, f"{path} {name}".strip())
+            for opt in act.option_strings:
+                owners.setdefault(opt, []).append(path)
+
+    walk(parser, "")
+    notes = []
+    for e in extra:
+        flag = e.split("=", 1)[0]
+        if flag.startswith("--") and owners.get(flag):
+            notes.append(f"{flag} is a flag of: {', '.join(sorted(set(owners[flag])))}")
+    return f" ({'; '.join(notes)})" if notes else ""
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run the CLI; returns the process exit code."""
     parser = build_parser()
-    args = parser.parse_args(argv)
+    args, extra = parser.parse_known_args(argv)
+    if extra:
+        leaf = getattr(args, "_parser", parser)
+        leaf.error(f"unrecognized arguments: {' '.join(extra)}{_flag_owners(parser, extra)}")
     if args.command is None:
         parser.print_help()
         return 2
     import warnings
 
-    from .errors import PendulabError
+    from .errors import OutputExistsError, PendulabError
 
     def one_line(message, category, filename, lineno, file=None, line=None):  # noqa: ARG001
         print(f"pendulab {args.command}: warning: {message}", file=sys.stderr)
@@ -80,6 +104,9 @@ def main(argv: list[str] | None = None) -> int:
     warnings.showwarning = one_line
     try:
         return int(args.run(args) or 0)
+    except OutputExistsError as exc:
+        print(f"pendulab {args.command}: error: {exc} (use --force to overwrite)", file=sys.stderr)
+        return 2
     except PendulabError as exc:
         print(f"pendulab {args.command}: error: {exc}", file=sys.stderr)
         return 2

@@ -15,6 +15,9 @@ __all__ = [
     "DimensionError",
     "DesignError",
     "ScenarioError",
+    "MissingExtraError",
+    "OutputExistsError",
+    "require",
 ]
 
 
@@ -50,6 +53,40 @@ class DesignError(PendulabError, ValueError):
 
 class ScenarioError(PendulabError, ValueError):
     """A scenario file is invalid; the message names the key."""
+
+
+class OutputExistsError(PendulabError, FileExistsError):
+    """An output file or directory exists and overwriting was not asked for (``force=True``;
+    the command line says ``--force``)."""
+
+
+class MissingExtraError(PendulabError, ImportError):
+    """An optional dependency is not installed; the message says which extra installs it.
+
+    Parameters
+    ----------
+    what : str
+        What needs it, e.g. ``"simulation"``.
+    module : str
+        The missing module, e.g. ``"numba"``.
+    extra : str
+        The pendulab extra that installs it, e.g. ``"sim"``.
+    """
+
+    def __init__(self, what: str, module: str, extra: str) -> None:
+        super().__init__(f"{what} needs {module}, which is not installed: pip install 'pendulab[{extra}]'")
+        self.module = module
+        self.extra = extra
+
+
+def require(module: str, *, what: str, extra: str):  # noqa: ANN201 - returns the module
+    """Import an optional dependency or raise :class:`MissingExtraError` with the install hint."""
+    import importlib
+
+    try:
+        return importlib.import_module(module)
+    except ImportError:
+        raise MissingExtraError(what, module, extra) from None
 
 
 def unknown(kind: str, name: str, valid: list[str] | tuple[str, ...]) -> UnknownNameError:

@@ -14,9 +14,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from pendulab import layout as L
 from pendulab.codegen._c import emit_harness
 from pendulab.codegen._filters import emit_filter_harness
-from pendulab.sim import layout as L
 
 GCC = shutil.which("gcc")
 needs_gcc = pytest.mark.skipif(GCC is None, reason="gcc not found on PATH: generated C cannot be compiled")
@@ -82,13 +82,14 @@ def reference(spec, X, XD) -> np.ndarray:
     """The Python reference (the compiled engine's sense, controller_step, actuate), with the
     plant-side actuator effects (physical dead band, bridge drop) switched off: columns
     ``u_cmd u pwm saturated mode y...``."""
-    from pendulab.sim._engine import actuate, controller_step, sense
+    from pendulab.controllers._kernels import controller_step
+    from pendulab.sim._engine import actuate, sense
 
     n = len(spec.state_names)
     cfg = spec.cfg.copy()
     cfg[L.DZ_PLANT] = 0.0
     cfg[L.V_DROP] = 0.0
-    sst = np.zeros((n, 4))
+    sst = np.zeros((n, L.SST_SIZE))
     cst = np.zeros(4096)
     out = []
     umax, bits = cfg[L.U_MAX], cfg[L.PWM_BITS]

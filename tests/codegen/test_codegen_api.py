@@ -69,7 +69,7 @@ def test_pwm_too_fine_for_float32_refused():
 
 def test_bad_target_refused():
     sc = load_scenario(EXAMPLES / "crane-damping.toml")
-    with pytest.raises(CodegenError, match="--target 'avr'"):
+    with pytest.raises(CodegenError, match="target 'avr'"):
         generate(sc, target="avr")
 
 
@@ -78,7 +78,9 @@ def test_output_directory_not_overwritten(tmp_path):
     code = generate(sc)
     out = tmp_path / "gen"
     code.write(out)
-    with pytest.raises(CodegenError, match="not empty .*--force"):
+    from pendulab.errors import OutputExistsError
+
+    with pytest.raises(OutputExistsError, match="not empty"):  # force=True overwrites (CLI: --force)
         code.write(out)
     assert len(code.write(out, force=True)) == 2
 
@@ -141,8 +143,14 @@ def test_cli_json(tmp_path, capsys):
     s = json.loads(capsys.readouterr().out)
     assert s["float"] == "float32" and len(s["written"]) == 3
     assert any("unstable" in w for w in s["warnings"])
-    with pytest.raises(CodegenError, match="--force"):
+    from pendulab.errors import OutputExistsError
+
+    with pytest.raises(OutputExistsError, match="not empty"):  # the library speaks of the directory
         _cli([str(EXAMPLES / "vertical-chassis-firmware.toml"), "--out", str(out)])
+    from pendulab.cli import main  # ... and the command line of its flag
+
+    assert main(["codegen", str(EXAMPLES / "vertical-chassis-firmware.toml"), "--out", str(out)]) == 2
+    assert "use --force" in capsys.readouterr().err
 
 
 def test_cli_text(tmp_path, capsys):

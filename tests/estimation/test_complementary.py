@@ -42,10 +42,11 @@ def test_online_equals_offline_and_recursion(T, dt, seed):
     # 002's increment form with the same numbers
     f3 = ComplementaryFilter(T=T, dt=dt, gyro_input="increment")
     assert np.max(np.abs(f3.filter(th_a, w * dt) - online)) < 1e-12
-    # hand recursion of eq. (5.2)
+    # hand recursion of eq. (5.2), started at the first accelerometer angle (theta_f(0) = theta_a(0),
+    # the one definition the simulator's IMU sensor and the generated C share)
     a = T / (T + dt)
-    x, ref = th_a[0], []
-    for ta, g in zip(th_a, w, strict=True):
+    x, ref = th_a[0], [th_a[0]]
+    for ta, g in zip(th_a[1:], w[1:], strict=True):
         x = a * (x + g * dt) + (1 - a) * ta
         ref.append(x)
     assert np.max(np.abs(np.array(ref) - online)) < 1e-12

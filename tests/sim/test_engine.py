@@ -9,10 +9,10 @@ import numpy as np
 import pytest
 import scipy.linalg
 
+from pendulab import layout as L
 from pendulab.controllers import StateFeedback
 from pendulab.errors import ParameterError
 from pendulab.plants.cartpole import CartPole
-from pendulab.sim import layout as L
 from pendulab.sim._engine import actuate
 from pendulab.sim.engine import (
     IMU,

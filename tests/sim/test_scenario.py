@@ -27,7 +27,7 @@ def test_reaction_wheel_swings_up_and_holds():
     assert r.metrics["fell_at"] is None
     assert r.metrics["max_abs_angle"] > 3.0  # it really started at the bottom
     last = r.t > r.t[-1] - 3.0
-    from pendulab.sim._engine import wrap
+    from pendulab._jit import wrap
 
     assert max(abs(wrap(a)) for a in r.x[last, 0]) < 0.05  # held upright for the last 3 s
 

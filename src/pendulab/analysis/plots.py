@@ -1,8 +1,10 @@
 """Matplotlib figures: step response, pole–zero map, Bode diagram, root locus.
 
-matplotlib is imported only when a figure is made, with the non-interactive ``Agg`` backend
-(files only, no display needed). Each ``plot_*`` function returns the ``Figure``;
-:func:`save_figures` writes the four standard figures of a system to a directory.
+matplotlib is imported only when a figure is made.  The figures are ``matplotlib.figure.Figure``
+objects made without pyplot, so the library never switches the user's backend nor keeps global
+figure state (save them with ``fig.savefig``; a notebook displays a returned Figure).  Each
+``plot_*`` function takes ``ax=None`` (draw into an existing Axes, matplotlib's convention) and
+returns the ``Figure``; :func:`save_figures` writes the four standard figures to a directory.
 """
 
 from __future__ import annotations
@@ -19,25 +21,23 @@ __all__ = ["plot_step", "plot_pzmap", "plot_bode", "plot_rlocus", "save_figures"
 FigureFormat = Literal["png", "svg"]
 
 
-def _pyplot():
-    try:
-        import matplotlib
-    except ImportError as exc:  # pragma: no cover - matplotlib is a core dependency
-        raise ImportError("plots need matplotlib: pip install matplotlib") from exc
-    matplotlib.use("Agg", force=True)
-    import matplotlib.pyplot as plt
+def _axes(ax: Any, figsize: tuple[float, float]) -> tuple[Any, Any]:
+    """``(fig, ax)``: the given Axes and its figure, or a new pyplot-free Figure with one Axes."""
+    if ax is not None:
+        return ax.figure, ax
+    from matplotlib.figure import Figure
 
-    return plt
+    fig = Figure(figsize=figsize)
+    return fig, fig.add_subplot(1, 1, 1)
 
 
-def plot_step(sys: Any, *, t_final: float | None = None, title: str = "Step response"):
+def plot_step(sys: Any, *, t_final: float | None = None, title: str = "Step response", ax: Any = None):
     """Step response with the final value and, for a stable system, settling band and peak."""
     from .responses import step_response
     from .stepinfo import stepinfo
 
-    plt = _pyplot()
     r = step_response(sys, t_final=t_final)
-    fig, ax = plt.subplots(figsize=(6.4, 4.0))
+    fig, ax = _axes(ax, (6.4, 4.0))
     if r.dt:
         ax.step(r.t, r.y, where="post", label="y")
     else:
@@ -64,17 +64,16 @@ def plot_step(sys: Any, *, t_final: float | None = None, title: str = "Step resp
     return fig
 
 
-def plot_pzmap(sys: Any, *, title: str = "Pole-zero map"):
+def plot_pzmap(sys: Any, *, title: str = "Pole-zero map", ax: Any = None):
     """Poles (×) and zeros (○) in the s- or z-plane (unit circle drawn for discrete)."""
     from ._lti import to_statespace
     from .margins import loop_polynomials, pole_table
 
-    plt = _pyplot()
     poles = np.array([p.pole for p in pole_table(sys)], dtype=complex)
     num, _ = loop_polynomials(sys)
     num = np.trim_zeros(num, "f")
     zeros = np.roots(num) if num.size > 1 else np.zeros(0, complex)
-    fig, ax = plt.subplots(figsize=(5.0, 5.0))
+    fig, ax = _axes(ax, (5.0, 5.0))
     ss = to_statespace(sys)
     if ss.dt not in (0, None):
         th = np.linspace(0, 2 * np.pi, 400)
@@ -93,13 +92,19 @@ def plot_pzmap(sys: Any, *, title: str = "Pole-zero map"):
     return fig
 
 
-def plot_bode(sys: Any, *, title: str = "Bode diagram"):
-    """Magnitude (dB) and phase (deg) with the gain and phase crossovers marked."""
+def plot_bode(sys: Any, *, title: str = "Bode diagram", axes: Any = None):
+    """Magnitude (dB) and phase (deg) with the gain and phase crossovers marked; ``axes`` is an
+    optional pair (magnitude, phase) of existing Axes."""
     from .margins import bode_data
 
-    plt = _pyplot()
     b = bode_data(sys)
-    fig, (a1, a2) = plt.subplots(2, 1, sharex=True, figsize=(6.4, 5.0))
+    if axes is not None:
+        a1, a2 = axes
+        fig = a1.figure
+    else:
+        fig, a1 = _axes(None, (6.4, 5.0))
+        a1.remove()
+        a1, a2 = fig.subplots(2, 1, sharex=True)
     a1.semilogx(b.omega, b.magnitude_db)
     a1.axhline(0, color="k", lw=0.6)
     a1.set_ylabel("|G| [dB]")
@@ -120,13 +125,12 @@ def plot_bode(sys: Any, *, title: str = "Bode diagram"):
     return fig
 
 
-def plot_rlocus(sys: Any, *, title: str = "Root locus"):
+def plot_rlocus(sys: Any, *, title: str = "Root locus", ax: Any = None):
     """Root-locus branches with open-loop poles (×) and zeros (○)."""
     from .margins import root_locus_data
 
-    plt = _pyplot()
     rl = root_locus_data(sys)
-    fig, ax = plt.subplots(figsize=(5.5, 5.0))
+    fig, ax = _axes(ax, (5.5, 5.0))
     for j in range(rl.roots.shape[1]):
         br = rl.roots[:, j]
         ok = np.isfinite(br)
@@ -158,7 +162,6 @@ def save_figures(
     for f in formats:
         if f not in ("png", "svg"):
             raise ParameterError(f"figure format must be 'png' or 'svg', got {f!r}")
-    plt = _pyplot()
     out_dir = Path(directory)
     out_dir.mkdir(parents=True, exist_ok=True)
     paths: list[Path] = []
@@ -173,5 +176,4 @@ def save_figures(
             p = out_dir / f"{prefix}{name}.{f}"
             fig.savefig(p, format=f, dpi=100)
             paths.append(p)
-        plt.close(fig)
     return paths

@@ -63,9 +63,11 @@ class GeneratedCode:
         unless ``force`` (then only these files are replaced)."""
         d = Path(out)
         if d.exists() and not d.is_dir():
-            raise CodegenError(f"--out {d}: exists and is not a directory")
+            raise CodegenError(f"out {d}: exists and is not a directory")
         if d.is_dir() and any(d.iterdir()) and not force:
-            raise CodegenError(f"--out {d}: directory exists and is not empty (use --force to overwrite)")
+            from ..errors import OutputExistsError
+
+            raise OutputExistsError(f"refusing to write into {d}: directory exists and is not empty")
         d.mkdir(parents=True, exist_ok=True)
         paths = []
         for nm, text in self.files.items():
@@ -96,11 +98,7 @@ def generate(scenario, *, target: Literal["c", "arduino-esp32"] = "c",
     tol : float
         Relative closed-loop pole move that counts as fragile.
     """
-    data = getattr(scenario, "data", {}) or {}
-    ctl = data.get("controller", {}) if isinstance(data, dict) else {}
-    at = ctl.get("at") if isinstance(ctl, dict) else None
-    if isinstance(ctl, dict) and isinstance(ctl.get("stabilizer"), dict):
-        at = ctl["stabilizer"].get("at")
+    at = getattr(scenario, "at", None)
     return generate_loop(name=scenario.name, description=getattr(scenario, "description", ""),
                          plant=scenario.plant, controller=scenario.controller, dt=scenario.run.dt,
                          actuator=scenario.actuator, sensors=scenario.sensors, target=target,
@@ -119,10 +117,10 @@ def generate_loop(*, name: str, plant, controller, dt: float, actuator=None, sen
     from . import _arduino, _c, checks
 
     if target not in TARGETS:
-        raise CodegenError(f"--target {target!r}: unknown (valid: {', '.join(TARGETS)})")
+        raise CodegenError(f"target {target!r}: unknown (valid: {', '.join(TARGETS)})")
     ft = float_type or ("float32" if target == "arduino-esp32" else "float64")
     if ft not in FLOAT_TYPES:
-        raise CodegenError(f"--float {ft!r}: unknown (valid: {', '.join(FLOAT_TYPES)})")
+        raise CodegenError(f"float_type {ft!r}: unknown (valid: {', '.join(FLOAT_TYPES)})")
     if controller is None:
         raise CodegenError("controller: the scenario has no controller (type = none): nothing to generate")
     from .. import controllers as C
@@ -147,11 +145,10 @@ def generate_loop(*, name: str, plant, controller, dt: float, actuator=None, sen
         notes.append("sensor noise is a simulation effect: not generated")
     if any(getattr(s, "gyro_bias", 0) for s in sensors):
         notes.append("IMU gyro_bias is the sensor's; the code subtracts bias_compensation")
-    from ..live.loop import gain_fields
     from ..live.registers import RegisterMap
 
     names = tuple(plant.state_names)
-    gains = gain_fields(controller, len(names))
+    gains = controller.tunables(names)
     try:
         regs = RegisterMap(names, gains).table()
     except PendulabError:
@@ -195,9 +192,13 @@ def generate_loop(*, name: str, plant, controller, dt: float, actuator=None, sen
         from scipy.signal import cont2discrete
 
         Phi, Gam, *_ = cont2discrete((A, B, np.eye(A.shape[0]), np.zeros((A.shape[0], 1))), dt, "zoh")
-        info, w = checks.sample_time_check(A, dt)
-        chk["sample_time"] = info
-        msgs += w
+        from ..analysis.sampling import sample_time_check
+
+        st = sample_time_check(A, dt)
+        chk["sample_time"] = {"fastest_unstable_pole": st.fastest_unstable_pole,
+                              "dt_times_pole": st.dt_times_pole}
+        if not st.ok:
+            msgs.append(st.message)
         kind, cpar = spec.ckind, spec.cpar
         info, w = checks.sensitivity(kind, cpar, Phi, Gam[:, 0], dt, float_type=ft, tol=tol)
         if info:

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from ..sim import layout as L
+from .. import layout as L
 from ._c import LoopSpec, _inputs
 
 __all__ = ["emit_sketch", "telemetry_format"]

@@ -15,31 +15,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..errors import PendulabError
-from ..sim import layout as L
-from ._lit import ctype, fn, lit
+from .. import layout as L
+from ._filters import filter_steps
+from ._lit import _C_KEYWORDS, _IDENT, CodegenError, c_identifier, ctype, fn, lit
 
 __all__ = ["CodegenError", "LoopSpec", "emit_header", "emit_source", "emit_harness", "c_identifier"]
-
-_IDENT = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
-_C_KEYWORDS = {"auto", "break", "case", "char", "const", "continue", "default", "do", "double",
-               "else", "enum", "extern", "float", "for", "goto", "if", "inline", "int", "long",
-               "register", "restrict", "return", "short", "signed", "sizeof", "static", "struct",
-               "switch", "typedef", "union", "unsigned", "void", "volatile", "while", "in", "out"}
-
-
-class CodegenError(PendulabError, ValueError):
-    """A scenario element cannot be generated for the chosen target; the message names it."""
-
-
-def c_identifier(name: str) -> str:
-    """A scenario name as a C identifier prefix (``reaction-wheel-swingup`` ->
-    ``reaction_wheel_swingup``)."""
-    s = re.sub(r"[^A-Za-z0-9_]", "_", name).strip("_") or "ctl"
-    if s[0].isdigit():
-        s = "ctl_" + s
-    return s.lower()
-
 
 @dataclass
 class LoopSpec:
@@ -93,10 +73,11 @@ def _sf_fields(n: int) -> list[tuple[str, str]]:
 
 
 def _sf_values(cpar: np.ndarray, off: int) -> dict:
-    n = int(cpar[off])
-    return {"K": cpar[off + 1:off + 1 + n], "x_ref": cpar[off + 1 + n:off + 1 + 2 * n],
-            "Ki": cpar[off + 1 + 2 * n], "int_ref": cpar[off + 1 + 2 * n + 2],
-            "int_idx": int(cpar[off + 1 + 2 * n + 1]), "wrap_idx": int(cpar[off + 1 + 2 * n + 3])}
+    n = int(cpar[off + L.SF_N])
+    k0 = off + L.SF_K
+    return {"K": cpar[k0:k0 + n], "x_ref": cpar[k0 + n:k0 + 2 * n],
+            "Ki": cpar[off + L.SF_KI], "int_ref": cpar[off + L.SF_INT_REF],
+            "int_idx": int(cpar[off + L.SF_INT_IDX]), "wrap_idx": int(cpar[off + L.SF_WRAP])}
 
 
 def _params(spec: LoopSpec) -> tuple[list[tuple[str, str, str]], dict]:
@@ -115,33 +96,38 @@ def _params(spec: LoopSpec) -> tuple[list[tuple[str, str, str]], dict]:
                    ("b_sign", "sign of the input's effect on theta_dot"),
                    ("on", "switch to the stabilizer when |wrap(theta)| < on, rad"),
                    ("off", "back to swing-up when |wrap(theta)| > off, rad")]
-            for (nm, doc), v in zip(sup, [c[5], c[6], c[7], c[8], c[9], c[10], c[2], c[3]],
-                                    strict=True):
+            slots = [L.SUP_K, L.SUP_NPOW, L.SUP_J, L.SUP_MGL, L.SUP_UMAX, L.SUP_BSIGN, L.SUP_ON,
+                     L.SUP_OFF]
+            for (nm, doc), slot in zip(sup, slots, strict=True):
                 fields.append((R, nm, doc))
-                vals[nm] = v
-            sf = _sf_values(c, 13)
+                vals[nm] = c[slot]
+            sf = _sf_values(c, L.SUP_SF)
         else:
             sf = _sf_values(c, 0)
         for decl, doc in _sf_fields(n):
             fields.append((R, decl, doc))
         vals.update({x: sf[x] for x in ("K", "x_ref", "Ki", "int_ref")})
     elif k == L.C_PID:
-        for nm, doc, v in (("Kp", "proportional gain", c[0]), ("Ki", "integral gain, 1/s", c[1]),
-                           ("Kd", "derivative gain, s", c[2]), ("Tf", "derivative filter, s", c[3]),
-                           ("setpoint", "set point of the measured state", c[5]),
-                           ("umin", "lower output limit", c[6]), ("umax", "upper output limit", c[7])):
+        for nm, doc, v in (("Kp", "proportional gain", c[L.PID_KP]),
+                           ("Ki", "integral gain, 1/s", c[L.PID_KI]),
+                           ("Kd", "derivative gain, s", c[L.PID_KD]),
+                           ("Tf", "derivative filter, s", c[L.PID_TF]),
+                           ("setpoint", "set point of the measured state", c[L.PID_SETPOINT]),
+                           ("umin", "lower output limit", c[L.PID_UMIN]),
+                           ("umax", "upper output limit", c[L.PID_UMAX])):
             fields.append((R, nm, doc))
             vals[nm] = v
     elif k == L.C_RST:
-        nr, ns, nt = int(c[0]), int(c[1]), int(c[2])
+        nr, ns, nt = int(c[L.RST_NR]), int(c[L.RST_NS]), int(c[L.RST_NT])
         fields += [(R, f"R[{nr}]", "R(q^-1), ascending powers of q^-1"),
                    (R, f"S[{ns}]", "S(q^-1), S[0] != 0"), (R, f"T[{nt}]", "T(q^-1)"),
                    (R, "setpoint", "reference r of the measured state")]
-        vals.update(R=c[6:6 + nr], S=c[6 + nr:6 + nr + ns], T=c[6 + nr + ns:6 + nr + ns + nt],
-                    setpoint=c[4])
+        o = L.RST_COEF
+        vals.update(R=c[o:o + nr], S=c[o + nr:o + nr + ns], T=c[o + nr + ns:o + nr + ns + nt],
+                    setpoint=c[L.RST_SETPOINT])
     elif k == L.C_LTI:
-        nc = int(c[0])
-        oa, ob = 3, 3 + nc * nc
+        nc = int(c[L.LTI_NC])
+        oa, ob = L.LTI_AC, L.LTI_AC + nc * nc
         oc, od = ob + nc * n, ob + nc * n + nc
         fields += [(R, f"Ac[{nc}][{nc}]", "controller state matrix"),
                    (R, f"Bc[{nc}][{n}]", "controller input matrix (input e = y - x_ref)"),
@@ -157,13 +143,11 @@ def _state_fields(spec: LoopSpec) -> list[tuple[str, str, str]]:
     for i, s in enumerate(spec.state_names):
         m = spec.smode[i]
         if m == L.SENS_FD:
-            out += [(R, f"{s}_fd_prev", f"last position sample used for {s}"),
-                    (R, f"{s}_fd_v", f"filtered finite-difference {s}"),
-                    ("int", f"{s}_fd_count", "samples since the last difference"),
-                    ("int", f"{s}_fd_started", "0 until the first sample")]
+            out.append((R, f"{s}_fd[{L.SST_SIZE}]", f"finite-difference velocity memory of {s} "
+                        "(previous position, filtered velocity, count, started)"))
         elif m == L.SENS_IMU_ANGLE:
-            out += [(R, "imu_theta", f"complementary-filter estimate of {s}, rad"),
-                    ("int", "imu_started", "0 until the first sample")]
+            out.append((R, f"imu_cf[{L.SST_SIZE}]", f"complementary-filter memory (estimate of {s}, rad; "
+                        "started)"))
     k = spec.ckind
     c = spec.cpar
     if k == L.C_STATE_FEEDBACK:
@@ -174,11 +158,11 @@ def _state_fields(spec: LoopSpec) -> list[tuple[str, str, str]]:
         out += [(R, "pid_i", "integral term"), (R, "pid_d", "filtered derivative term"),
                 (R, "pid_e_prev", "previous error"), ("int", "pid_started", "0 until the first sample")]
     elif k == L.C_RST:
-        nr, ns, nt = int(c[0]), int(c[1]), int(c[2])
+        nr, ns, nt = int(c[L.RST_NR]), int(c[L.RST_NS]), int(c[L.RST_NT])
         out += [(R, f"yh[{nr}]", "y(k), y(k-1), ..."), (R, f"uh[{ns}]", "u(k-1), u(k-2), ..."),
                 (R, f"rh[{nt}]", "r(k), r(k-1), ...")]
     elif k == L.C_LTI:
-        out.append((R, f"xc[{int(c[0])}]", "controller state"))
+        out.append((R, f"xc[{int(c[L.LTI_NC])}]", "controller state"))
     return out
 
 
@@ -338,8 +322,8 @@ def _controller_code(spec: LoopSpec) -> str:
     if k == L.C_STATE_FEEDBACK:
         return "    mode = 0;\n" + _sf_code(p, ft, _sf_values(c, 0), "s->z", n)
     if k == L.C_PID:
-        idx = int(c[4])
-        wrap = f"    if (1) e = {p}_wrap(e);\n" if c[8] != 0.0 else ""
+        idx = int(c[L.PID_IDX])
+        wrap = f"    if (1) e = {p}_wrap(e);\n" if c[L.PID_WRAP] != 0.0 else ""
         return f"""    mode = 0;
     {{
         /* parallel PID on e = setpoint - y[{idx}] ({spec.state_names[idx]}) */
@@ -363,9 +347,9 @@ def _controller_code(spec: LoopSpec) -> str:
     }}
 """
     if k == L.C_RST:
-        nr, ns, nt = int(c[0]), int(c[1]), int(c[2])
-        idx = int(c[3])
-        wrap = (f"        yk = {p}_wrap(yk - p->setpoint) + p->setpoint;\n" if c[5] != 0.0 else "")
+        nr, ns, nt = int(c[L.RST_NR]), int(c[L.RST_NS]), int(c[L.RST_NT])
+        idx = int(c[L.RST_IDX])
+        wrap = (f"        yk = {p}_wrap(yk - p->setpoint) + p->setpoint;\n" if c[L.RST_WRAP] != 0.0 else "")
         ush = (f"""        for (j = {ns - 1}; j > 0; --j) s->uh[j] = s->uh[j - 1];
         s->uh[0] = u;
 """ if ns > 1 else "")
@@ -386,7 +370,7 @@ def _controller_code(spec: LoopSpec) -> str:
 {ush}    }}
 """
     if k == L.C_LTI:
-        nc, wi = int(c[0]), int(c[2])
+        nc, wi = int(c[L.LTI_NC]), int(c[L.LTI_WRAP])
         wrap = f"            if (i == {wi}) e[i] = {p}_wrap(e[i]);\n" if wi >= 0 else ""
         return f"""    mode = 0;
     {{
@@ -410,9 +394,9 @@ def _controller_code(spec: LoopSpec) -> str:
     }}
 """
     # supervisor
-    ti, tdi = int(c[0]), int(c[1])
-    law = int(c[4])
-    use_cos = c[11] != 0.0
+    ti, tdi = int(c[L.SUP_THETA]), int(c[L.SUP_THETADOT])
+    law = int(c[L.SUP_LAW])
+    use_cos = c[L.SUP_USE_COS] != 0.0
     if law == 0:
         body = f"""            /* 001 eq. (24) with delta_s = |delta| (eq. 25):
              * u = -Ksw |delta|^n sgn(theta_dot cos theta) */
@@ -426,7 +410,7 @@ def _controller_code(spec: LoopSpec) -> str:
             u = p->k * ({z0} - E) * {p}_sgn(p->b_sign * thd * cth);
             if (thd == {z0} && E < {z0}) u = p->u_swing_max;  /* at rest at the bottom: start the swing */
 """
-    sfv = _sf_values(c, 13)
+    sfv = _sf_values(c, L.SUP_SF)
     return f"""    {{
         /* switching supervisor with hysteresis (001 eq. 26): stabilizer inside the window */
         {R} delta = {p}_wrap(y[{ti}]);
@@ -469,44 +453,32 @@ def _sensor_code(spec: LoopSpec) -> str:
         if m == L.SENS_FD:
             src = int(spec.spar[i, L.SP_SRC])
             every = max(int(spec.spar[i, L.SP_EVERY]), 1)
-            a = spec.spar[i, L.SP_A]
             h = every * spec.dt
-            out.append(f"""    if (!s->{s}_fd_started) {{
-        s->{s}_fd_prev = y[{src}];
-        s->{s}_fd_v = {lit(0.0, ft)};
-        s->{s}_fd_count = 0;
-        s->{s}_fd_started = 1;
-    }} else {{
-        s->{s}_fd_count += 1;
-        if (s->{s}_fd_count >= {every}) {{
-            /* finite difference over h = {every} x DT = {h!r} s, then 001 eq. (20):
-             * v = a v + (1 - a) raw, a = T/(T + h) */
-            {R} raw = (y[{src}] - s->{s}_fd_prev) / {lit(h, ft)};
-            s->{s}_fd_v = {lit(a, ft)} * s->{s}_fd_v + ({lit(1.0, ft)} - {lit(a, ft)}) * raw;
-            s->{s}_fd_prev = y[{src}];
-            s->{s}_fd_count = 0;
-        }}
-    }}
-    y[{i}] = s->{s}_fd_v;
-""")
+            out.append(f"    /* finite difference of {spec.state_names[src]} over h = {every} x DT = {h!r} s, "
+                       f"then 001 eq. (20), a = T/(T + h) */\n"
+                       f"    y[{i}] = {p}_fd_velocity_step(s->{s}_fd, y[{src}], {lit(h, ft)}, "
+                       f"{lit(spec.spar[i, L.SP_A], ft)}, {lit(float(every), ft)});\n")
         elif m == L.SENS_IMU_ANGLE:
             al = cfg[L.IMU_ALPHA]
             out.append(f"""    {{
-        /* accelerometer angle from the body-axis specific force, gyro with bias compensation */
-        {R} th_acc = {fn('atan2', ft)}(-in->imu_acc_f, in->imu_acc_u);
+        /* accelerometer angle from the body-axis specific force, gyro with bias compensation,
+         * complementary filter alpha = T/(T + DT) = {al!r} */
         {R} gyro = in->imu_gyro - {lit(cfg[L.IMU_BIAS_COMP], ft)};
-        if (!s->imu_started) {{
-            s->imu_theta = th_acc;
-            s->imu_started = 1;
-        }} else {{
-            /* complementary filter, 003 eq. (5.2): alpha (prev + w DT) + (1 - alpha) theta_acc,
-             * alpha = T/(T + DT) = {al!r} */
-            s->imu_theta = {lit(al, ft)} * (s->imu_theta + gyro * {p.upper()}_DT) + ({lit(1.0, ft)} - {lit(al, ft)}) * th_acc;
-        }}
-        y[{i}] = s->imu_theta;
+        y[{i}] = {p}_complementary_step(s->imu_cf, {p}_accel_angle(in->imu_acc_f, in->imu_acc_u),
+                                        gyro * {p.upper()}_DT, {lit(al, ft)});
     }}
 """)
     return "".join(out)
+
+
+def _filter_fns(spec: LoopSpec) -> str:
+    """The filter steps this loop's sensors use (one C definition per filter kind)."""
+    kinds = set()
+    if L.SENS_FD in spec.smode:
+        kinds.add("fd_velocity_step")
+    if L.SENS_IMU_ANGLE in spec.smode:
+        kinds |= {"complementary_step", "accel_angle"}
+    return filter_steps(spec.name, spec.float_type, kinds) if kinds else ""
 
 
 def _actuator_code(spec: LoopSpec) -> str:
@@ -599,6 +571,7 @@ static {R} {p}_wrap({R} a) {p.upper()}_UNUSED;
 static {R} {p}_sgn({R} v) {p.upper()}_UNUSED;
 
 {_wrap_fn(p, ft)}
+{_filter_fns(spec)}
 void {p}_reset({p}_state *s)
 {{
 {chr(10).join(reset)}

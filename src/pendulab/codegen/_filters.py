@@ -1,9 +1,15 @@
-"""C99 for the stand-alone estimation filters of :mod:`pendulab.estimation`.
+"""C99 for the estimation filters: one C function per filter kind, and stand-alone filter files.
 
-Every filter becomes ``<name>_state``, ``<name>_reset(s)`` and
+:func:`filter_steps` emits, once per file, the C twin of each sample-by-sample filter of
+:mod:`pendulab.estimation._kernels` (complementary filter, low-pass / exponential smoother,
+finite-difference velocity, accelerometer angle), operating on the same memory layout
+(:mod:`pendulab.layout`, ``CF_*``, ``LP_*``, ``FD_*``).  The loop emitter (:mod:`._c`) calls these
+functions for the simulator's sensors and :func:`emit_filter` calls them for a stand-alone filter,
+so each filter's C is written once; the tests compare both with the Python kernels.
+
+A stand-alone filter becomes ``<name>_state``, ``<name>_reset(s)`` and
 ``<name>_update(s, const real *in, real *out)`` with the inputs and outputs listed in the header
-(one call per sample, the sample time baked in); the equations restate the Python ``update``
-methods line by line.
+(one call per sample, the sample time baked in).
 """
 
 # ruff: noqa: E501  (C templates: lines are as long as the C they emit)
@@ -11,10 +17,95 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._c import CodegenError, c_identifier
-from ._lit import ctype, lit
+from .. import layout as L
+from ._lit import CodegenError, c_identifier, ctype, fn, lit
 
-__all__ = ["emit_filter"]
+__all__ = ["emit_filter", "filter_steps", "FILTER_STEPS"]
+
+#: the filter kinds :func:`filter_steps` can emit (names of the Python kernels they restate)
+FILTER_STEPS: tuple[str, ...] = ("complementary_step", "lowpass_step", "fd_velocity_step", "accel_angle")
+
+
+def filter_steps(prefix: str, ft: str, kinds) -> str:
+    """``static`` C definitions ``<prefix>_<kind>(...)`` of the filter steps in ``kinds``.
+
+    Each one restates the Python kernel of the same name in
+    :mod:`pendulab.estimation._kernels`, statement by statement, on a ``real st[SST_SIZE]``
+    memory with the slots of :mod:`pendulab.layout`.
+    """
+    R = ctype(ft)
+    one, zero = lit(1.0, ft), lit(0.0, ft)
+    P = prefix.upper()
+    slots = [("SST_SIZE", L.SST_SIZE), ("CF_X", L.CF_X), ("CF_STARTED", L.CF_STARTED),
+             ("LP_Y", L.LP_Y), ("LP_STARTED", L.LP_STARTED), ("FD_PREV", L.FD_PREV),
+             ("FD_V", L.FD_V), ("FD_COUNT", L.FD_COUNT), ("FD_STARTED", L.FD_STARTED)]
+    out = ["/* filter memory slots (pendulab.layout) */\n"]
+    out += [f"#define {P}_{nm} {v}\n" for nm, v in slots]
+    unknown_kinds = set(kinds) - set(FILTER_STEPS)
+    if unknown_kinds:
+        raise CodegenError(f"filter step {sorted(unknown_kinds)[0]!r}: no C translation ({', '.join(FILTER_STEPS)})")
+    if "complementary_step" in kinds:
+        out.append(f"""
+/* complementary filter (pendulab.estimation._kernels.complementary_step, 003 eq. 5.2):
+ * theta_f(k) = alpha (theta_f(k-1) + increment) + (1 - alpha) theta_acc, theta_f(0) = theta_acc */
+static {R} {prefix}_complementary_step({R} *st, {R} theta_acc, {R} increment, {R} alpha)
+{{
+    if (st[{P}_CF_STARTED] == {zero}) {{
+        st[{P}_CF_X] = theta_acc;
+        st[{P}_CF_STARTED] = {one};
+    }} else {{
+        st[{P}_CF_X] = alpha * (st[{P}_CF_X] + increment) + ({one} - alpha) * theta_acc;
+    }}
+    return st[{P}_CF_X];
+}}
+""")
+    if "lowpass_step" in kinds:
+        out.append(f"""
+/* first-order low-pass / exponential smoothing (pendulab.estimation._kernels.lowpass_step):
+ * y(k) = a y(k-1) + (1 - a) v(k), y(0) = v(0) */
+static {R} {prefix}_lowpass_step({R} *st, {R} v, {R} a)
+{{
+    if (st[{P}_LP_STARTED] == {zero}) {{
+        st[{P}_LP_Y] = v;
+        st[{P}_LP_STARTED] = {one};
+    }} else {{
+        st[{P}_LP_Y] = a * st[{P}_LP_Y] + ({one} - a) * v;
+    }}
+    return st[{P}_LP_Y];
+}}
+""")
+    if "fd_velocity_step" in kinds:
+        out.append(f"""
+/* finite-difference velocity every `every` samples over h s, then 001 eq. (20)
+ * (pendulab.estimation._kernels.fd_velocity_step): v = a v + (1 - a) (x(k) - x(k-every))/h */
+static {R} {prefix}_fd_velocity_step({R} *st, {R} position, {R} h, {R} a, {R} every)
+{{
+    if (st[{P}_FD_STARTED] == {zero}) {{
+        st[{P}_FD_PREV] = position;
+        st[{P}_FD_V] = {zero};
+        st[{P}_FD_COUNT] = {zero};
+        st[{P}_FD_STARTED] = {one};
+    }} else {{
+        st[{P}_FD_COUNT] += {one};
+        if (st[{P}_FD_COUNT] >= every) {{
+            {R} raw = (position - st[{P}_FD_PREV]) / h;
+            st[{P}_FD_V] = a * st[{P}_FD_V] + ({one} - a) * raw;
+            st[{P}_FD_PREV] = position;
+            st[{P}_FD_COUNT] = {zero};
+        }}
+    }}
+    return st[{P}_FD_V];
+}}
+""")
+    if "accel_angle" in kinds:
+        out.append(f"""
+/* body angle from the accelerometer's specific force (pendulab.estimation._kernels.accel_angle) */
+static {R} {prefix}_accel_angle({R} f_forward, {R} f_up)
+{{
+    return {fn('atan2', ft)}(-f_forward, f_up);
+}}
+""")
+    return "".join(out)
 
 
 def _arr(a, ft: str) -> str:
@@ -82,46 +173,32 @@ def emit_filter(obj, name: str, *, float_type: str = "float64") -> dict[str, str
     R = ctype(ft)
     nm = c_identifier(name)
     one, zero = lit(1.0, ft), lit(0.0, ft)
+    st_field = f"    {R} st[{L.SST_SIZE}];  /* memory, slots as pendulab.layout */\n"
+
+    def start(slot: str, value) -> str:
+        if value is None:
+            return ""
+        return (f"    s->st[{nm.upper()}_{slot}] = {lit(value, ft)};\n"
+                f"    s->st[{nm.upper()}_{slot.split('_')[0]}_STARTED] = {one};\n")
+
     if isinstance(obj, E.ComplementaryFilter):
-        a = obj.alpha
         inc = f"in[1] * {lit(obj.dt, ft)}" if obj.gyro_input == "rate" else "in[1]"
-        start = ("    s->x = " + lit(obj.theta0, ft) + ";\n    s->started = 1;\n") if obj.theta0 is not None else ""
-        body = f"""    if (!s->started) {{
-        s->x = in[0];
-        s->started = 1;
-    }}
-    /* theta_f(k) = alpha (theta_f(k-1) + w(k) dt) + (1 - alpha) theta_a(k), alpha = T/(T + dt) */
-    s->x = {lit(a, ft)} * (s->x + {inc}) + ({one} - {lit(a, ft)}) * in[0];
-    out[0] = s->x;
-"""
+        body = f"    out[0] = {nm}_complementary_step(s->st, in[0], {inc}, {lit(obj.alpha, ft)});\n"
         return _wrap(nm, ft, f"ComplementaryFilter(T={obj.T!r}, dt={obj.dt!r}, gyro_input={obj.gyro_input!r})",
                      ["accelerometer angle, rad", "gyro " + ("rate, rad/s" if obj.gyro_input == "rate"
                                                              else "increment, rad")],
-                     ["filtered angle, rad"], f"    {R} x;\n    int started;\n", start, body)
+                     ["filtered angle, rad"], st_field, start("CF_X", obj.theta0), body,
+                     filter_steps(nm, ft, {"complementary_step"}))
     if isinstance(obj, E.FirstOrderVelocityFilter):
-        body = f"""    {R} v = {zero};
-    if (s->started) v = (in[0] - s->x_prev) / {lit(obj.h, ft)};  /* v(k) = (x(k) - x(k-1))/h */
-    s->x_prev = in[0];
-    s->started = 1;
-    /* y(k) = T/(T+h) y(k-1) + h/(T+h) v(k)   (001 eq. 20) */
-    s->y = {lit(obj.a, ft)} * s->y + {lit(obj.b, ft)} * v;
-    out[0] = s->y;
-"""
+        body = (f"    out[0] = {nm}_fd_velocity_step(s->st, in[0], {lit(obj.h, ft)}, {lit(obj.a, ft)}, "
+                f"{one});\n")
         return _wrap(nm, ft, f"FirstOrderVelocityFilter(T={obj.T!r}, h={obj.h!r})", ["position"],
-                     ["velocity (per second)"], f"    {R} x_prev;\n    {R} y;\n    int started;\n", "", body)
+                     ["velocity (per second)"], st_field, "", body,
+                     filter_steps(nm, ft, {"fd_velocity_step"}))
     if isinstance(obj, E.ExponentialSmoother):
-        al = lit(obj.alpha, ft)
-        start = ("    s->y = " + lit(obj.y0, ft) + ";\n    s->started = 1;\n") if obj.y0 is not None else ""
-        body = f"""    if (!s->started) {{
-        s->y = in[0];
-        s->started = 1;
-    }}
-    /* y(k) = alpha y(k-1) + (1 - alpha) v(k) */
-    s->y = {al} * s->y + ({one} - {al}) * in[0];
-    out[0] = s->y;
-"""
+        body = f"    out[0] = {nm}_lowpass_step(s->st, in[0], {lit(obj.alpha, ft)});\n"
         return _wrap(nm, ft, f"ExponentialSmoother(alpha={obj.alpha!r})", ["sample"], ["smoothed"],
-                     f"    {R} y;\n    int started;\n", start, body)
+                     st_field, start("LP_Y", obj.y0), body, filter_steps(nm, ft, {"lowpass_step"}))
     if isinstance(obj, E.KalmanFilter):
         n, m = obj.n, obj.m
         if m != 1:

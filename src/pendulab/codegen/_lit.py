@@ -1,11 +1,14 @@
-"""C literals and per-type math names for the emitters."""
+"""C literals, identifiers and per-type math names for the emitters."""
 
 from __future__ import annotations
 
 import math
+import re
 from typing import Literal
 
 import numpy as np
+
+from ..errors import PendulabError
 
 FloatType = Literal["float32", "float64"]
 FLOAT_TYPES: tuple[str, ...] = ("float32", "float64")
@@ -58,3 +61,23 @@ def round_sig(a, digits: int = 4) -> np.ndarray:
     """Round every entry to ``digits`` significant digits (as a printed table does)."""
     arr = np.asarray(a, dtype=float)
     return np.vectorize(lambda x: float(f"{x:.{digits}g}"), otypes=[float])(arr) if arr.size else arr
+
+
+_IDENT = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
+_C_KEYWORDS = {"auto", "break", "case", "char", "const", "continue", "default", "do", "double",
+               "else", "enum", "extern", "float", "for", "goto", "if", "inline", "int", "long",
+               "register", "restrict", "return", "short", "signed", "sizeof", "static", "struct",
+               "switch", "typedef", "union", "unsigned", "void", "volatile", "while", "in", "out"}
+
+
+class CodegenError(PendulabError, ValueError):
+    """A scenario element cannot be generated for the chosen target; the message names it."""
+
+
+def c_identifier(name: str) -> str:
+    """A scenario name as a C identifier prefix (``reaction-wheel-swingup`` ->
+    ``reaction_wheel_swingup``)."""
+    s = re.sub(r"[^A-Za-z0-9_]", "_", name).strip("_") or "ctl"
+    if s[0].isdigit():
+        s = "ctl_" + s
+    return s.lower()

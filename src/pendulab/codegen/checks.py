@@ -6,8 +6,8 @@
   eq. 53 with); the poles are compared with the exact ones.  A pole that leaves the unit circle,
   or moves by more than ``tol`` relative to its own continuous-time value
   ``s = ln(z)/dt`` (absolute ``|dz| > tol`` for poles near z = 0), is reported.
-* **Sample time.**  ``dt * p > 0.2`` for the fastest unstable open-loop pole ``p`` (rad/s) is
-  reported, as the simulator does.
+* **Sample time.**  :func:`pendulab.analysis.sampling.sample_time_check`, the rule the simulator
+  and the design functions apply.
 """
 
 from __future__ import annotations
@@ -16,7 +16,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-from ..sim import layout as L
+from .. import layout as L
 from ._lit import round_sig, rounder
 
 #: rad/s: poles slower than this (integrators, z = 1) are compared by absolute move in s
@@ -24,7 +24,7 @@ S_FLOOR = 0.1
 #: spectral radii within this of 1 are marginal (a pure integrator such as a wheel angle), not unstable
 UNIT_TOL = 1e-9
 
-__all__ = ["S_FLOOR", "closed_loop_matrix", "pole_shift", "sensitivity", "sample_time_check"]
+__all__ = ["S_FLOOR", "closed_loop_matrix", "pole_shift", "sensitivity"]
 
 
 def closed_loop_matrix(ckind: int, cpar: np.ndarray, Phi: np.ndarray, Gam: np.ndarray, dt: float,
@@ -36,12 +36,12 @@ def closed_loop_matrix(ckind: int, cpar: np.ndarray, Phi: np.ndarray, Gam: np.nd
     c = np.asarray(cpar, dtype=float)
     T = float(rnd(dt))
     if ckind in (L.C_STATE_FEEDBACK, L.C_SUPERVISOR):
-        off = 0 if ckind == L.C_STATE_FEEDBACK else 13
-        K = rnd(c[off + 1:off + 1 + n]).reshape(1, n)
-        ki = float(rnd(c[off + 1 + 2 * n]))
+        off = 0 if ckind == L.C_STATE_FEEDBACK else L.SUP_SF
+        K = rnd(c[off + L.SF_K:off + L.SF_K + n]).reshape(1, n)
+        ki = float(rnd(c[off + L.SF_KI]))
         if ki == 0.0:
             return Phi - G @ K
-        ii = int(c[off + 1 + 2 * n + 1])
+        ii = int(c[off + L.SF_INT_IDX])
         Ci = np.zeros((1, n))
         Ci[0, ii] = 1.0
         Keff = K + ki * T * Ci  # u = -(K + Ki dt C_i) x - Ki z(k-1)
@@ -49,8 +49,8 @@ def closed_loop_matrix(ckind: int, cpar: np.ndarray, Phi: np.ndarray, Gam: np.nd
         bot = np.hstack([T * Ci, np.ones((1, 1))])
         return np.vstack([top, bot])
     if ckind == L.C_PID:
-        kp, ki, kd, tf = (float(v) for v in rnd(c[0:4]))
-        idx = int(c[4])
+        kp, ki, kd, tf = (float(v) for v in rnd(c[[L.PID_KP, L.PID_KI, L.PID_KD, L.PID_TF]]))
+        idx = int(c[L.PID_IDX])
         a = tf / (tf + T)
         b = kd / (tf + T)
         Ac = np.array([[1.0, 0.0, 0.0], [0.0, a, -b], [0.0, 0.0, 0.0]])
@@ -63,10 +63,11 @@ def closed_loop_matrix(ckind: int, cpar: np.ndarray, Phi: np.ndarray, Gam: np.nd
         bot = np.hstack([-Bc @ C, Ac])
         return np.vstack([top, bot])
     if ckind == L.C_RST:
-        nr, ns = int(c[0]), int(c[1])
-        idx = int(c[3])
-        Rc = rnd(c[6:6 + nr])
-        Sc = rnd(c[6 + nr:6 + nr + ns])
+        nr, ns = int(c[L.RST_NR]), int(c[L.RST_NS])
+        idx = int(c[L.RST_IDX])
+        o = L.RST_COEF
+        Rc = rnd(c[o:o + nr])
+        Sc = rnd(c[o + nr:o + nr + ns])
         ny, nu = nr - 1, ns - 1
         N = n + ny + nu
         M = np.zeros((N, N))
@@ -91,8 +92,8 @@ def closed_loop_matrix(ckind: int, cpar: np.ndarray, Phi: np.ndarray, Gam: np.nd
                 M[n + ny + j, n + ny + j - 1] = 1.0
         return M
     if ckind == L.C_LTI:
-        nc = int(c[0])
-        oa, ob = 3, 3 + nc * nc
+        nc = int(c[L.LTI_NC])
+        oa, ob = L.LTI_AC, L.LTI_AC + nc * nc
         oc, od = ob + nc * n, ob + nc * n + nc
         Ac = rnd(c[oa:ob]).reshape(nc, nc)
         Bc = rnd(c[ob:oc]).reshape(nc, n)
@@ -158,16 +159,3 @@ def sensitivity(ckind: int, cpar: np.ndarray, Phi: np.ndarray, Gam: np.ndarray, 
             warns.append(f"{where} closed-loop poles move by {shift:.3g} (relative) > {tol:g}: "
                          "the design is ill-conditioned")
     return info, warns
-
-
-def sample_time_check(A: np.ndarray, dt: float) -> tuple[dict, list[str]]:
-    """Fastest unstable open-loop pole against the sample time."""
-    ev = np.linalg.eigvals(A)
-    p = max((e.real for e in ev if e.real > 0), default=0.0)
-    info = {"fastest_unstable_pole": float(p), "dt_times_pole": float(p * dt)}
-    if p > 0 and dt * p > 0.2:
-        return info, [f"sample time {dt * 1e3:g} ms is slow for the unstable pole at {p:.3g} rad/s "
-                      f"(dt * p = {dt * p:.2f} > 0.2): the sampled loop may not hold it"]
-    return info, []
-
-

@@ -43,8 +43,22 @@ def add_plant_args(parser: argparse.ArgumentParser, *, positional: bool = True) 
     )
 
 
+def add_scenario_set(parser: argparse.ArgumentParser) -> None:
+    """``--set KEY=VALUE`` for the scenario commands: a bare KEY is a plant parameter (as in
+    ``linearize``/``design``), a dotted key any scenario key."""
+    parser.add_argument(
+        "--set", metavar="KEY=VALUE", action="append", default=[], dest="overrides",
+        help="override a plant parameter (--set m=0.3) or any scenario key "
+        "(--set run.duration=2, --set controller.R=10); repeatable",
+    )
+
+
 def parse_overrides(items: list[str]) -> dict[str, float]:
-    """Turn ``["m=0.2", "l=0.3"]`` into ``{"m": 0.2, "l": 0.3}`` with clear errors."""
+    """Turn ``["m=0.2", "l=0.3"]`` into ``{"m": 0.2, "l": 0.3}`` with clear errors.
+
+    ``--set`` means the same in every command: a bare key is a plant parameter, and
+    ``plant.params.m=0.2`` (the scenario form) is accepted too.
+    """
     from ..errors import ParameterError
 
     out: dict[str, float] = {}
@@ -53,6 +67,11 @@ def parse_overrides(items: list[str]) -> dict[str, float]:
         key = key.strip()
         if not sep or not key:
             raise ParameterError(f"--set expects KEY=VALUE, got {item!r}")
+        if key.startswith("plant.params."):
+            key = key[len("plant.params."):]
+        elif "." in key:
+            raise ParameterError(f"--set {key}: this command takes plant parameters (KEY=VALUE or "
+                                 "plant.params.KEY=VALUE); scenario keys belong to simulate/sweep/serve")
         try:
             num = float(value)
         except ValueError:

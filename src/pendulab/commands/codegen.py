@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import argparse
 
+from ._common import add_scenario_set
+
 
 def register(sub) -> None:
     p = sub.add_parser(
@@ -24,8 +26,7 @@ def register(sub) -> None:
     p.add_argument("--out", metavar="DIR", help="output directory (default: the scenario's C name)")
     p.add_argument("--float", dest="float_type", choices=("float32", "float64"), default=None,
                    help="arithmetic of the generated code (default float64 for c, float32 for the ESP32)")
-    p.add_argument("--set", metavar="KEY=VALUE", action="append", default=[], dest="overrides",
-                   help="override a scenario key, e.g. --set run.dt=0.005")
+    add_scenario_set(p)
     p.add_argument("--tol", type=float, default=0.05,
                    help="relative closed-loop pole move counted as fragile (default 0.05)")
     p.add_argument("--force", action="store_true", help="write into an existing, non-empty directory")

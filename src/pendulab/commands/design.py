@@ -1,11 +1,17 @@
-"""``pendulab design``: LQR, pole placement, PID and RST designs from the command line."""
+"""``pendulab design KIND``: LQR, pole placement, PID and RST designs from the command line.
+
+Each kind is a subcommand that owns its flags (``pendulab design lqr --Q ... --R ...``); a flag
+of another kind is refused.  ``--method KIND`` (the old flat form) is accepted as an alias of the
+subcommand.  The computation is the library's: :mod:`pendulab.design` and
+:func:`pendulab.design.summary`.
+"""
 
 from __future__ import annotations
 
 import argparse
 from typing import Any
 
-from ._common import complex_pairs, emit_json
+from ._common import Parser, complex_pairs, emit_json
 from .analyze import (
     add_system_args,
     output_arg,
@@ -19,133 +25,202 @@ METHODS = ("lqr", "dlqr", "place", "pid-analytic", "pid-tune", "pid-spec", "rst"
 
 EPILOG = """\
 examples:
-  pendulab design cartpole --method lqr --Q 1,0,1,0 --R 1 --output x
-  pendulab design --num "1" --den "1 0 -4" --method place --poles=-2,-3
-  (write --poles=LIST / --aux-poles=LIST with "=" when the list starts with a minus sign)
-  pendulab design --num "1.1484" --den "-2.172e-4 0 0.091" --method pid-analytic \\
+  pendulab design lqr cartpole --Q 1,0,1,0 --R 1 --output x
+  pendulab design dlqr furuta --dt 0.005 --Q 10,100,1,1
+  pendulab design place --num "1" --den "1 0 -4" --poles -2,-3
+  pendulab design pid-analytic --num "1.1484" --den "-2.172e-4 0 0.091" \\
       --overshoot 3 --settling 0.2 --fix-ki -0.1
-  pendulab design --num "1" --den "1 3 3 1" --method pid-tune --phase-margin 60
-  pendulab design --method rst --A 1,-1.9425,0.9643 --B 0,0.3364,0.3323 --P 1,-1.1203,0.3276
+  pendulab design pid-tune --num "1" --den "1 3 3 1" --phase-margin 60
+  pendulab design rst --A 1,-1.9425,0.9643 --B 0,0.3364,0.3323 --P 1,-1.1203,0.3276
+
+`pendulab design KIND --help` lists the flags of each kind.  lqr and place are continuous-time
+designs; dlqr is the discrete LQR on the zero-order-hold model at --dt.
 """
+
+_HELP = {
+    "lqr": "continuous-time LQR (u = -K x minimising the integral of x'Qx + u'Ru)",
+    "dlqr": "discrete LQR on the zero-order-hold model at --dt",
+    "place": "continuous-time pole placement (Ackermann / Tits-Yang)",
+    "pid-analytic": "PID through a dominant pole from overshoot/settling specs (Phillips & Harbor)",
+    "pid-tune": "PID/PI/PD loop shaping at a target phase margin (pidtune-like)",
+    "pid-spec": "PID optimised against overshoot/settling specs on the exact step response",
+    "rst": "digital RST pole placement (Diophantine / Sylvester matrix)",
+}
+
+
+class DesignParser(Parser):
+    """The ``design`` parser: ``--method KIND`` is rewritten to the ``KIND`` subcommand."""
+
+    def parse_known_args(self, args=None, namespace=None):  # noqa: ANN001, ANN201 - argparse's API
+        args = list(args) if args is not None else []
+        for i, a in enumerate(args):
+            if a == "--method" and i + 1 < len(args):
+                kind = args[i + 1]
+                args = [kind, *args[:i], *args[i + 2:]]
+                break
+            if a.startswith("--method="):
+                args = [a.split("=", 1)[1], *args[:i], *args[i + 1:]]
+                break
+        return super().parse_known_args(args, namespace)
 
 
 def register(subparsers: Any) -> None:
-    """Add the ``design`` subcommand."""
-    p = subparsers.add_parser(
-        "design",
-        help="design a controller (lqr, dlqr, place, pid-*, rst)",
-        description="Design a controller for a linearized plant or a transfer function.",
-        epilog=EPILOG,
-        formatter_class=argparse.RawDescriptionHelpFormatter,
-    )
-    add_system_args(p)
-    p.add_argument("--method", required=True, choices=METHODS, help="design method")
-    p.add_argument("--Q", metavar="DIAG|JSON", help='state weight: "1,0,1,0" or [[...]]')
-    p.add_argument("--R", metavar="DIAG|JSON", help="input weight (default identity)")
-    p.add_argument("--dt", type=float, metavar="SEC", help="sampling period (dlqr, rst)")
-    p.add_argument("--poles", metavar="LIST", help='closed-loop poles, e.g. --poles=-2,-3+1j,-3-1j')
+    """Add ``design`` and its kinds."""
+    cls, subparsers._parser_class = subparsers._parser_class, DesignParser  # argparse's hook
+    try:
+        p = subparsers.add_parser(
+            "design",
+            help="design a controller (lqr, dlqr, place, pid-*, rst)",
+            description="Design a controller for a linearized plant or a transfer function.",
+            epilog=EPILOG,
+            formatter_class=argparse.RawDescriptionHelpFormatter,
+        )
+    finally:
+        subparsers._parser_class = cls
+    kinds = p.add_subparsers(dest="method", metavar="KIND", required=True)
+    for kind in METHODS:
+        k = kinds.add_parser(kind, help=_HELP[kind], description=_HELP[kind] + ".",
+                             epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
+        if kind != "rst":
+            add_system_args(k)
+        _KIND_ARGS[kind](k)
+        k.add_argument("--json", action="store_true", help="print JSON")
+        k.set_defaults(run=run, _parser=k)
+
+
+def _lqr_args(p: argparse.ArgumentParser, *, dt_required: bool = False) -> None:
+    p.add_argument("--Q", metavar="DIAG|JSON", help='state weight: "1,0,1,0" or [[...]] (default I)')
+    p.add_argument("--R", metavar="DIAG|JSON", help="input weight (default I)")
+    _dt_arg(p, required=dt_required)
+
+
+def _dt_arg(p: argparse.ArgumentParser, *, required: bool = False) -> None:
+    if required:
+        p.add_argument("--dt", type=float, metavar="SEC", help="sample time, s")
+    else:
+        p.add_argument("--dt", type=float, metavar="SEC",
+                       help="control period the continuous gain will run at, s: also reports the "
+                       "sampled closed loop (ZOH) and checks the sample-time rule")
+
+
+def _place_args(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--poles", metavar="LIST", help="closed-loop poles, e.g. --poles -2,-3+1j,-3-1j")
+    _dt_arg(p)
+
+
+def _pid_common(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--type", default="PID", choices=("PI", "PD", "PID"), dest="ctype",
+                   help="PID structure (default PID)")
+
+
+def _spec_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--overshoot", type=float, metavar="PCT", help="percent overshoot")
     p.add_argument("--settling", type=float, metavar="SEC", help="settling time (2 %% band)")
     p.add_argument("--band", type=float, default=0.02, metavar="FRAC",
                    help="settling band for the specs: 0.02 (ts = 4/(zeta wn)) or 0.05 (3/...)")
-    p.add_argument("--phase-margin", type=float, default=60.0, metavar="DEG",
-                   help="pid-tune target phase margin (default 60)")
-    p.add_argument("--crossover", type=float, metavar="RAD_S", help="pid-tune crossover")
-    p.add_argument("--type", default="PID", choices=("PI", "PD", "PID"), dest="ctype",
-                   help="PID structure (default PID)")
-    p.add_argument("--fix-ki", type=float, metavar="VALUE", help="pid-analytic fixed Ki")
+
+
+def _pid_analytic_args(p: argparse.ArgumentParser) -> None:
+    _pid_common(p)
+    _spec_args(p)
+    p.add_argument("--fix-ki", type=float, metavar="VALUE", help="fixed Ki (e.g. --fix-ki -0.1)")
     p.add_argument("--tf", type=float, default=0.0, metavar="SEC",
-                   help="pid-analytic derivative filter time constant (default 0)")
-    p.add_argument("--A", dest="rst_A", metavar="COEFFS", help="rst: A(q^-1) from q^0 upward")
+                   help="derivative filter time constant (default 0)")
+
+
+def _pid_tune_args(p: argparse.ArgumentParser) -> None:
+    _pid_common(p)
+    p.add_argument("--phase-margin", type=float, default=60.0, metavar="DEG",
+                   help="target phase margin (default 60)")
+    p.add_argument("--crossover", type=float, metavar="RAD_S", help="force the crossover frequency")
+
+
+def _pid_spec_args(p: argparse.ArgumentParser) -> None:
+    _pid_common(p)
+    _spec_args(p)
+
+
+def _rst_args(p: argparse.ArgumentParser) -> None:
+    add_system_args(p)
+    p.add_argument("--A", dest="rst_A", metavar="COEFFS", help="A(q^-1) from q^0 upward")
     p.add_argument("--B", dest="rst_B", metavar="COEFFS",
-                   help="rst: B(q^-1) from q^0 upward, delay as leading zeros (0,b1,b2)")
-    p.add_argument("--P", dest="rst_P", metavar="COEFFS", help="rst: desired P(q^-1)")
-    p.add_argument("--aux-poles", metavar="LIST", help="rst: auxiliary poles (z-plane)")
-    p.add_argument("--integrator", action="store_true", help="rst: integrator in S")
-    p.add_argument("--json", action="store_true", help="print JSON")
-    p.set_defaults(run=run)
+                   help="B(q^-1) from q^0 upward, delay as leading zeros (0,b1,b2)")
+    p.add_argument("--P", dest="rst_P", metavar="COEFFS", help="desired P(q^-1)")
+    p.add_argument("--aux-poles", metavar="LIST", help="auxiliary poles (z-plane), e.g. 0.2")
+    p.add_argument("--integrator", action="store_true", help="integrator in S")
+    p.add_argument("--dt", type=float, metavar="SEC", help="sample time (needed with a model)")
+    _spec_args(p)
+
+
+_KIND_ARGS = {
+    "lqr": _lqr_args,
+    "dlqr": lambda p: _lqr_args(p, dt_required=True),
+    "place": _place_args,
+    "pid-analytic": _pid_analytic_args,
+    "pid-tune": _pid_tune_args,
+    "pid-spec": _pid_spec_args,
+    "rst": _rst_args,
+}
 
 
 def _require(value: Any, flag: str, method: str) -> Any:
     from ..errors import ParameterError
 
     if value is None:
-        raise ParameterError(f"--method {method} needs {flag}")
+        raise ParameterError(f"design {method} needs {flag}")
     return value
-
-
-def _stepinfo_dict(sys: Any) -> dict[str, Any] | None:
-    from ..analysis.stepinfo import stepinfo
-    from ..errors import PendulabError
-
-    try:
-        info = stepinfo(sys, on_unstable="flag")
-    except PendulabError:
-        return None
-    return info.as_dict() if info.stable else None
 
 
 def _state_feedback(args: argparse.Namespace, sys: Any, method: str) -> dict[str, Any]:
     import numpy as np
 
-    from ..analysis._lti import channel_index, to_statespace
-    from ..analysis.margins import stability_margins
+    from ..analysis._lti import to_statespace
     from ..design import statefeedback as sf
+    from ..design import summary
     from ..design.discretize import discretize
 
     ss = to_statespace(sys)
     n, m = ss.B.shape
-    dt = None
+    dt = args.dt
     if method == "dlqr":
-        dt = _require(args.dt, "--dt", method)
+        dt = _require(dt, "--dt", method)
         ss = discretize(ss, dt=dt, method="zoh")
-    A, B, C, D = (np.asarray(M, dtype=float) for M in (ss.A, ss.B, ss.C, ss.D))
+    A, B = np.asarray(ss.A, dtype=float), np.asarray(ss.B, dtype=float)
     if method == "place":
-        poles = parse_complex_list(_require(args.poles, "--poles", method), "--poles")
-        d = sf.place(A, B, poles)
+        d = sf.place(A, B, parse_complex_list(_require(args.poles, "--poles", method), "--poles"))
     else:
         Q = parse_matrix(args.Q, "--Q", n) if args.Q else np.eye(n)
         R = parse_matrix(args.R, "--R", m) if args.R else np.eye(m)
-        d = sf.lqr(A, B, Q, R) if method == "lqr" else sf.dlqr(A, B, Q, R)
+        d = sf.lqr(A, B, Q, R) if method == "lqr" else sf.dlqr(A, B, Q, R, dt=dt)
+    s = summary(ss, d, output=output_arg(args))
     out: dict[str, Any] = {
-        "gains": {"K": d.K, "states": list(ss.state_labels), "inputs": list(ss.input_labels)},
-        "closed_loop_poles": complex_pairs(np.linalg.eigvals(A - B @ d.K)),
-        "stable": bool(
-            np.all(np.abs(d.poles) < 1) if dt else np.all(np.real(d.poles) < 0)
-        ),
+        "gains": {"K": s["K"], "states": s["states"], "inputs": s["inputs"]},
+        "closed_loop_poles": complex_pairs(s["closed_loop_poles"]),
+        "stable": s["stable"],
     }
-    if dt:
+    if method == "dlqr":
         out["dt"] = dt
-    # reference tracking of one output with N̄ (single-input plants)
-    outputs = list(ss.output_labels)
-    chosen = output_arg(args)
-    if m == 1 and (chosen is not None or len(outputs) == 1):
-        import control
+    if "Nbar" in s:
+        out["gains"]["Nbar"] = s["Nbar"]
+        out["reference_output"] = s["reference_output"]
+    for key in ("stepinfo", "margins"):
+        if key in s:
+            out[key] = s[key]
+    if method != "dlqr" and dt is not None:  # the continuous gain run sampled at dt
+        from ..analysis.sampling import warn_sample_time
 
-        o = channel_index(ss, chosen, "output")
-        Co, Do = C[[o], :], D[[o], :]
-        try:
-            Nbar = sf.reference_gain(A, B, Co, d.K, D=Do, dt=dt)
-            cl = control.ss(A - B @ d.K, B @ Nbar, Co - Do @ d.K, Do @ Nbar, dt or 0)
-            out["gains"]["Nbar"] = Nbar
-            out["reference_output"] = outputs[o]
-            out["stepinfo"] = _stepinfo_dict(cl)
-        except Exception:  # noqa: BLE001 - tracking is optional information
-            out["stepinfo"] = None
-    if m == 1:
-        import control
-
-        loop = control.ss(A, B, d.K, np.zeros((1, 1)), dt or 0)  # broken at the plant input
-        try:
-            out["margins"] = stability_margins(loop).as_dict()
-        except Exception:  # noqa: BLE001
-            out["margins"] = None
+        out["dt"] = dt
+        out["sample_time"] = warn_sample_time(np.asarray(ss.A, dtype=float), dt, stacklevel=2).as_dict()
+        sd = discretize(ss, dt=dt, method="zoh")
+        zp = np.linalg.eigvals(np.asarray(sd.A) - np.asarray(sd.B) @ np.atleast_2d(d.K))
+        out["sampled_closed_loop_poles"] = complex_pairs(zp)
+        out["sampled_stable"] = bool(np.all(np.abs(zp) < 1))
     return out
 
 
 def _pid(args: argparse.Namespace, sys: Any, method: str) -> dict[str, Any]:
     from ..analysis._lti import siso_model
-    from ..design import pid
+    from ..design import pid, summary
 
     plant = siso_model(sys, input=0 if len(sys.input_labels) == 1 else None,
                        output=output_arg(args)).to_control()
@@ -162,13 +237,14 @@ def _pid(args: argparse.Namespace, sys: Any, method: str) -> dict[str, Any]:
         d = pid.pid_spec(plant, overshoot=_require(args.overshoot, "--overshoot", method),
                          settling=_require(args.settling, "--settling", method),
                          kind=args.ctype, band=args.band)
+    s = summary(plant, d)
     out: dict[str, Any] = {
         "gains": d.gains.as_dict(),
         "type": args.ctype,
-        "closed_loop_poles": complex_pairs(d.closed_loop_poles),
-        "stable": d.stable,
-        "stepinfo": d.stepinfo.as_dict() if d.stepinfo else None,
-        "margins": d.margins.as_dict() if d.margins else None,
+        "closed_loop_poles": complex_pairs(s["closed_loop_poles"]),
+        "stable": s["stable"],
+        "stepinfo": s["stepinfo"],
+        "margins": s["margins"],
         "message": d.message,
     }
     if d.s1 is not None:
@@ -182,7 +258,7 @@ def _pid(args: argparse.Namespace, sys: Any, method: str) -> dict[str, Any]:
 
 def _rst(args: argparse.Namespace) -> dict[str, Any]:
     from ..analysis.specs import spec_from_overshoot_settling
-    from ..design import rst
+    from ..design import rst, summary
 
     aux = parse_complex_list(args.aux_poles, "--aux-poles") if args.aux_poles else []
     if args.rst_A or args.rst_B or args.rst_P:
@@ -193,11 +269,10 @@ def _rst(args: argparse.Namespace) -> dict[str, Any]:
     else:
         sys, _ = system_from_args(args)
         from ..analysis._lti import siso_model
+        from ..analysis.margins import loop_polynomials
 
         m = siso_model(sys, input=0 if len(sys.input_labels) == 1 else None,
                        output=output_arg(args))
-        from ..analysis.margins import loop_polynomials
-
         num, den = loop_polynomials(m.to_control())
         spec = spec_from_overshoot_settling(
             overshoot=_require(args.overshoot, "--overshoot", "rst"),
@@ -206,20 +281,21 @@ def _rst(args: argparse.Namespace) -> dict[str, Any]:
         d = rst.rst_from_continuous(num, den, dt=_require(args.dt, "--dt", "rst"),
                                     zeta=spec.zeta, wn=spec.wn, aux_poles=aux,
                                     integrator=args.integrator)
+    s = summary(None, d)
     out: dict[str, Any] = {
         "gains": d.as_dict(),
         "A": d.A, "B": d.B, "P": d.P,
-        "closed_loop_poles": complex_pairs(d.closed_loop_poles),
-        "stable": d.stable,
+        "closed_loop_poles": complex_pairs(s["closed_loop_poles"]),
+        "stable": s["stable"],
     }
     if d.dt:
         out["dt"] = d.dt
-    out["stepinfo"] = _stepinfo_dict(d.closed_loop_tf()) if d.stable else None
+    out["stepinfo"] = s["stepinfo"]
     return out
 
 
 def run(args: argparse.Namespace) -> int:
-    """Execute ``pendulab design``."""
+    """Execute ``pendulab design KIND``."""
     method = args.method
     if method == "rst":
         result = _rst(args)
@@ -254,6 +330,8 @@ def _print(r: dict[str, Any]) -> None:
     poles = ", ".join(f"{re:.6g}{im:+.6g}j" for re, im in r["closed_loop_poles"])
     print(f"closed-loop poles: {poles}")
     print(f"stable: {'yes' if r['stable'] else 'NO'}")
+    if "sampled_stable" in r:
+        print(f"sampled at dt = {r['dt']:g} s (ZOH): {'stable' if r['sampled_stable'] else 'UNSTABLE'}")
     if r.get("message"):
         print(r["message"])
     si = r.get("stepinfo")

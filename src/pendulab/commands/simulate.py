@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import argparse
 
+from ._common import add_scenario_set
+
 
 def register(sub) -> None:
     p = sub.add_parser(
@@ -17,8 +19,7 @@ def register(sub) -> None:
     )
     p.add_argument("scenario", metavar="SCENARIO.toml")
     p.add_argument("--out", metavar="DIR", help="write CSV/Parquet/PNG here (default: nothing written)")
-    p.add_argument("--set", metavar="KEY=VALUE", action="append", default=[], dest="overrides",
-                   help="override a scenario key, e.g. --set run.duration=2 --set plant.params.m=0.3")
+    add_scenario_set(p)
     p.add_argument("--force", action="store_true", help="overwrite existing output files")
     p.add_argument("--json", action="store_true", help="machine-readable summary")
     p.set_defaults(run=run)

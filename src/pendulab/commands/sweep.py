@@ -4,25 +4,33 @@ from __future__ import annotations
 
 import argparse
 
+from ._common import add_scenario_set
+
 
 def register(sub) -> None:
     p = sub.add_parser(
         "sweep",
-        help="Monte Carlo over initial states and parameters on Dask",
-        description="Run the scenario's [sweep] trials in batches on a Dask cluster (a local one by "
-        "default). Results are deterministic for a given seed whatever the number of workers. "
-        "Per-trial metrics go to Parquet; the summary has the success rate and percentiles.",
+        help="Monte Carlo over initial states and parameters (all cores, or Dask)",
+        description="Run the scenario's [sweep] trials in batches: in this process on every core "
+        "by default, on a local Dask cluster (--scheduler local) or on a running Dask scheduler "
+        "(--scheduler tcp://host:port). The per-trial results are the same in every case for a "
+        "given seed. Per-trial metrics go to Parquet; the summary has the success rate and "
+        "percentiles.",
         epilog="examples:\n  pendulab sweep examples/cartpole-lqr-sweep.toml --trials 10000 --out out\n"
+        "  pendulab sweep examples/cartpole-lqr-sweep.toml --set m=0.25 --scheduler local\n"
         "  pendulab sweep examples/cartpole-lqr-sweep.toml --scheduler tcp://127.0.0.1:8786 --json",
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     p.add_argument("scenario", metavar="SCENARIO.toml")
     p.add_argument("--trials", type=int, help="number of trials (default: sweep.trials)")
-    p.add_argument("--workers", type=int, default=2, help="local cluster workers (default 2)")
-    p.add_argument("--scheduler", metavar="ADDRESS", help="existing Dask scheduler, tcp://host:port")
+    p.add_argument("--workers", type=int, default=None,
+                   help="threads in this process, or processes of --scheduler local (default: cores)")
+    p.add_argument("--scheduler", metavar="ADDRESS",
+                   help="'local' (a Dask LocalCluster) or a running scheduler, tcp://host:port "
+                   "(default: in this process)")
     p.add_argument("--batch", type=int, help="trials per task (default: automatic)")
     p.add_argument("--out", metavar="DIR", help="write per-trial metrics (Parquet) and summary.json")
-    p.add_argument("--set", metavar="KEY=VALUE", action="append", default=[], dest="overrides")
+    add_scenario_set(p)
     p.add_argument("--force", action="store_true", help="overwrite existing output files")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.add_argument("--json", action="store_true", help="machine-readable summary")
@@ -33,21 +41,21 @@ def run(args: argparse.Namespace) -> int:
     import json
     from pathlib import Path
 
-    from ..errors import PendulabError
+    from ..errors import OutputExistsError, PendulabError
     from ..sim.scenario import load_scenario
     from ..sim.sweep import sweep
     from ._common import _jsonable, emit_json
 
     if args.trials is not None and args.trials < 1:
         raise PendulabError(f"--trials must be >= 1, got {args.trials}")
-    if args.workers < 1:
+    if args.workers is not None and args.workers < 1:
         raise PendulabError(f"--workers must be >= 1, got {args.workers}")
     sc = load_scenario(args.scenario, args.overrides)
     out = Path(args.out) if args.out else None
     if out is not None and not args.force:
         for f in ("trials.parquet", "summary.json"):
             if (out / f).exists():
-                raise PendulabError(f"refusing to overwrite {out / f} (use --force)")
+                raise OutputExistsError(f"refusing to overwrite {out / f}")
     res = sweep(sc, trials=args.trials, workers=args.workers, scheduler=args.scheduler,
                 batch=args.batch, progress=not (args.no_progress or args.json))
     files = {}

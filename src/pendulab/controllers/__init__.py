@@ -2,21 +2,28 @@
 
 The same objects run in the simulator (packed into the compiled kernel), in the live server
 (``step`` sample by sample) and are what code generation translates.  Each one packs itself into
-the flat arrays of :mod:`pendulab.sim.layout`; ``step`` calls the compiled
-:func:`pendulab.sim._engine.controller_step`, so there is exactly one implementation.
+the flat arrays named in :mod:`pendulab.layout`; ``step`` calls
+:func:`pendulab.controllers._kernels.controller_step`, the function the simulator's kernels
+compile, so there is exactly one implementation.
+
+Design results make these objects: ``pendulab.design.lqr(A, B, Q, R).controller(dt=0.001)``.
+Each controller also names its operator-tunable gains (:meth:`Controller.tunables`) and returns
+a copy with new values (:meth:`Controller.with_tunables`) -- what the live server's gain
+registers and the generated firmware's ``write_register`` edit.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
 
+from .. import layout as L
 from ..errors import DimensionError, ParameterError, unknown
-from ..sim import layout as L
 
 __all__ = ["Controller", "StateFeedback", "PID", "RST", "LTIController", "SwingUpSupervisor"]
 
@@ -38,8 +45,15 @@ def _finite(label: str, arr) -> np.ndarray:
     return a
 
 
+def _check_dt(dt: Any) -> float:
+    if isinstance(dt, bool) or not isinstance(dt, int | float | np.floating) or not (
+            math.isfinite(dt) and 0 < dt < 1):
+        raise ParameterError(f"dt (sample time) must be in (0, 1) s, got {dt!r}")
+    return float(dt)
+
+
 class Controller:
-    """Base class: subclasses implement :meth:`pack`."""
+    """Base class: subclasses implement :meth:`pack` (and :meth:`tunables` if they have gains)."""
 
     kind: int = L.C_NONE
     dt: float
@@ -52,22 +66,39 @@ class Controller:
         """Resolve signal names against a plant's states (needed before :meth:`step`)."""
         self._par, self._st0 = self.pack(state_names)
         self._st = self._st0.copy()
+        self._n = len(state_names)
         return self
 
     def reset(self) -> None:
         """Back to the initial controller state (bumpless restart)."""
         self._st = self._st0.copy()
 
-    def step(self, y) -> float:
-        """One sample: measurements ``y`` (full state-length vector) -> command ``u``."""
-        from ..sim._engine import controller_step
+    def step(self, y: Sequence[float] | np.ndarray) -> float:
+        """One sample: the measurement vector ``y`` (one value per plant state, the order given
+        to :meth:`bind`) -> command ``u``."""
+        from ._kernels import controller_step
 
         if not hasattr(self, "_par"):
             raise ParameterError(f"{type(self).__name__}: call bind(state_names) before step()")
-        u, self.last_mode = controller_step(
-            self.kind, self._par, self._st, np.asarray(y, dtype=float), self.dt
-        )
+        ya = np.array(y, dtype=float, ndmin=1)
+        if ya.shape != (self._n,):
+            raise DimensionError(
+                f"{type(self).__name__}.step: expected a measurement vector of {self._n} values "
+                f"(one per state given to bind), got shape {ya.shape}")
+        u, self.last_mode = controller_step(self.kind, self._par, self._st, ya, self.dt)
         return float(u)
+
+    def tunables(self, state_names: Sequence[str]) -> dict[str, float]:
+        """The operator-editable gains and their values (the live server's gain registers):
+        ``swing_gain``, ``K0..``, ``x_ref0..``, ``Kp``, ``Ki``, ``Kd``, ``setpoint``."""
+        return {}
+
+    def with_tunables(self, values: Mapping[str, float], state_names: Sequence[str]) -> Controller:
+        """A copy with some :meth:`tunables` changed (unknown names raise)."""
+        bad = [k for k in values if k not in self.tunables(state_names)]
+        if bad:
+            raise unknown(f"{type(self).__name__} gain", bad[0], tuple(self.tunables(state_names)))
+        return self
 
 
 @dataclass
@@ -98,24 +129,45 @@ class StateFeedback(Controller):
     kind: int = field(default=L.C_STATE_FEEDBACK, init=False, repr=False)
 
     def __post_init__(self) -> None:
-        if not (self.dt > 0 and math.isfinite(self.dt)):
-            raise ParameterError(f"dt (sample time) must be > 0 s, got {self.dt}")
-        self.K = list(_finite("K", np.ravel(self.K)))
+        self.dt = _check_dt(self.dt)
+        self.K = [float(v) for v in _finite("K", np.ravel(self.K))]
+        if self.x_ref is not None:
+            self.x_ref = [float(v) for v in _finite("x_ref", np.ravel(self.x_ref))]
 
     def block(self, state_names: Sequence[str]) -> np.ndarray:
-        """The packed state-feedback block (also embedded by the supervisor)."""
+        """The packed state-feedback block (also embedded by the supervisor), layout ``SF_*``."""
         n = len(state_names)
         if len(self.K) != n:
             raise DimensionError(f"K: expected {n} values for {n} states, got {len(self.K)}")
-        xr = np.zeros(n) if self.x_ref is None else _finite("x_ref", self.x_ref)
+        xr = np.zeros(n) if self.x_ref is None else np.asarray(self.x_ref, dtype=float)
         if xr.size != n:
             raise DimensionError(f"x_ref: expected {n} values, got {xr.size}")
         ii = _index(state_names, self.int_state) if self.int_state is not None else 0
         wi = _index(state_names, self.wrap) if self.wrap is not None else -1
-        return np.concatenate([[n], self.K, xr, [self.Ki, ii, self.int_ref, wi]]).astype(float)
+        b = np.zeros(L.sf_size(n))
+        b[L.SF_N], b[L.SF_KI], b[L.SF_INT_IDX], b[L.SF_INT_REF], b[L.SF_WRAP] = (
+            n, self.Ki, ii, self.int_ref, wi)
+        b[L.SF_K:L.SF_K + n] = self.K
+        b[L.SF_K + n:L.SF_K + 2 * n] = xr
+        return b
 
     def pack(self, state_names):
         return self.block(state_names), np.zeros(1)
+
+    def tunables(self, state_names):
+        n = len(state_names)
+        xr = [0.0] * n if self.x_ref is None else list(self.x_ref)
+        if len(self.K) != n or len(xr) != n:
+            raise DimensionError(f"K, x_ref: expected {n} values each for {n} states")
+        return {**{f"K{i}": float(self.K[i]) for i in range(n)},
+                **{f"x_ref{i}": float(xr[i]) for i in range(n)}}
+
+    def with_tunables(self, values, state_names):
+        super().with_tunables(values, state_names)  # checks the names
+        g = {**self.tunables(state_names), **{k: float(v) for k, v in values.items()}}
+        n = len(state_names)
+        return dataclasses.replace(self, K=[g[f"K{i}"] for i in range(n)],
+                                   x_ref=[g[f"x_ref{i}"] for i in range(n)])
 
 
 @dataclass
@@ -139,20 +191,31 @@ class PID(Controller):
     kind: int = field(default=L.C_PID, init=False, repr=False)
 
     def __post_init__(self) -> None:
-        if not (self.dt > 0 and math.isfinite(self.dt)):
-            raise ParameterError(f"dt (sample time) must be > 0 s, got {self.dt}")
+        self.dt = _check_dt(self.dt)
         if self.Tf < 0:
             raise ParameterError(f"Tf (derivative filter) must be >= 0 s, got {self.Tf}")
         if self.umin >= self.umax:
             raise ParameterError(f"umin must be < umax, got {self.umin} >= {self.umax}")
-        _finite("PID gains", [self.Kp, self.Ki, self.Kd])
+        self.Kp, self.Ki, self.Kd = (float(v) for v in _finite("PID gains", [self.Kp, self.Ki, self.Kd]))
+        self.Tf = float(self.Tf)
 
     def pack(self, state_names):
         idx = _index(state_names, self.output)
         lo = -1e300 if self.umin == -math.inf else self.umin
         hi = 1e300 if self.umax == math.inf else self.umax
-        par = [self.Kp, self.Ki, self.Kd, self.Tf, idx, self.setpoint, lo, hi, float(self.wrap)]
-        return np.array(par, dtype=float), np.zeros(4)
+        par = np.zeros(L.PID_SIZE)
+        par[L.PID_KP], par[L.PID_KI], par[L.PID_KD], par[L.PID_TF] = self.Kp, self.Ki, self.Kd, self.Tf
+        par[L.PID_IDX], par[L.PID_SETPOINT], par[L.PID_UMIN], par[L.PID_UMAX] = idx, self.setpoint, lo, hi
+        par[L.PID_WRAP] = float(self.wrap)
+        return par, np.zeros(L.PIDS_SIZE)
+
+    def tunables(self, state_names):
+        return {"Kp": float(self.Kp), "Ki": float(self.Ki), "Kd": float(self.Kd),
+                "setpoint": float(self.setpoint)}
+
+    def with_tunables(self, values, state_names):
+        super().with_tunables(values, state_names)
+        return dataclasses.replace(self, **{k: float(v) for k, v in values.items()})
 
 
 @dataclass
@@ -179,14 +242,23 @@ class RST(Controller):
             setattr(self, nm, list(v))
         if self.S[0] == 0:
             raise ParameterError("S[0] must be non-zero (u(k) must be computable)")
-        if not self.dt > 0:
-            raise ParameterError(f"dt (sample time) must be > 0 s, got {self.dt}")
+        self.dt = _check_dt(self.dt)
 
     def pack(self, state_names):
         idx = _index(state_names, self.output)
         nr, ns, nt = len(self.R), len(self.S), len(self.T)
-        par = [nr, ns, nt, idx, self.setpoint, float(self.wrap), *self.R, *self.S, *self.T]
-        return np.array(par, dtype=float), np.zeros(nr + ns + nt)
+        par = np.zeros(L.RST_COEF + nr + ns + nt)
+        par[L.RST_NR], par[L.RST_NS], par[L.RST_NT], par[L.RST_IDX] = nr, ns, nt, idx
+        par[L.RST_SETPOINT], par[L.RST_WRAP] = self.setpoint, float(self.wrap)
+        par[L.RST_COEF:] = [*self.R, *self.S, *self.T]
+        return par, np.zeros(nr + ns + nt)
+
+    def tunables(self, state_names):
+        return {"setpoint": float(self.setpoint)}
+
+    def with_tunables(self, values, state_names):
+        super().with_tunables(values, state_names)
+        return dataclasses.replace(self, **{k: float(v) for k, v in values.items()})
 
 
 @dataclass
@@ -204,6 +276,9 @@ class LTIController(Controller):
     wrap: str | int | None = None
     kind: int = field(default=L.C_LTI, init=False, repr=False)
 
+    def __post_init__(self) -> None:
+        self.dt = _check_dt(self.dt)
+
     def pack(self, state_names):
         n = len(state_names)
         Ac = np.atleast_2d(_finite("Ac", self.Ac))
@@ -218,7 +293,9 @@ class LTIController(Controller):
             )
         xr = np.zeros(n) if self.x_ref is None else _finite("x_ref", self.x_ref)
         wi = _index(state_names, self.wrap) if self.wrap is not None else -1
-        par = np.concatenate([[nc, n, wi], Ac.ravel(), Bc.ravel(), Cc, Dc, xr])
+        head = np.zeros(L.LTI_AC)
+        head[L.LTI_NC], head[L.LTI_N], head[L.LTI_WRAP] = nc, n, wi
+        par = np.concatenate([head, Ac.ravel(), Bc.ravel(), Cc, Dc, xr])
         return par.astype(float), np.zeros(nc)
 
 
@@ -266,10 +343,24 @@ class SwingUpSupervisor(Controller):
     def pack(self, state_names):
         ti = _index(state_names, self.theta)
         tdi = _index(state_names, self.theta_dot)
-        head = [ti, tdi, self.on, self.off, 0.0 if self.law == "sigma-n" else 1.0, self.k, self.n,
-                self.J, self.mgl, self.u_max, self.b_sign, float(self.use_cos), 0.0]
+        head = np.zeros(L.SUP_SF)
+        head[L.SUP_THETA], head[L.SUP_THETADOT], head[L.SUP_ON], head[L.SUP_OFF] = (
+            ti, tdi, self.on, self.off)
+        head[L.SUP_LAW] = 0.0 if self.law == "sigma-n" else 1.0
+        head[L.SUP_K], head[L.SUP_NPOW], head[L.SUP_J], head[L.SUP_MGL] = self.k, self.n, self.J, self.mgl
+        head[L.SUP_UMAX], head[L.SUP_BSIGN], head[L.SUP_USE_COS] = (
+            self.u_max, self.b_sign, float(self.use_cos))
         sf = self.stabilizer
         if sf.wrap is None:
-            sf = StateFeedback(sf.K, sf.dt, sf.x_ref, sf.Ki, sf.int_state, sf.int_ref, wrap=ti)
+            sf = dataclasses.replace(sf, wrap=ti)
         par = np.concatenate([head, sf.block(state_names)]).astype(float)
-        return par, np.zeros(2)
+        return par, np.zeros(L.SUPS_SF + 1)
+
+    def tunables(self, state_names):
+        return {"swing_gain": float(self.k), **self.stabilizer.tunables(state_names)}
+
+    def with_tunables(self, values, state_names):
+        super().with_tunables(values, state_names)
+        sf_vals = {k: v for k, v in values.items() if k != "swing_gain"}
+        sf = self.stabilizer.with_tunables(sf_vals, state_names) if sf_vals else self.stabilizer
+        return dataclasses.replace(self, stabilizer=sf, k=float(values.get("swing_gain", self.k)))

@@ -1,4 +1,10 @@
-"""Controller design: PID, state feedback and observers, RST, discretization."""
+"""Controller design: PID, state feedback and observers, RST, swing-up, discretization.
+
+Every design returns a result object whose ``controller(dt=...)`` makes the runtime controller
+of :mod:`pendulab.controllers` (``StateFeedbackDesign`` -> ``StateFeedback``, ``PIDDesign`` ->
+``PID``, ``RSTDesign`` -> ``RST``, ``SwingUpDesign`` -> ``SwingUpSupervisor``), and
+:func:`summary` reports N̄, margins and the step response of a design on its model.
+"""
 
 from __future__ import annotations
 
@@ -15,7 +21,7 @@ from .rst import (
     sylvester_matrix,
 )
 from .statefeedback import (
-    StateFeedback,
+    StateFeedbackDesign,
     acker,
     controllability_matrix,
     dlqr,
@@ -27,6 +33,8 @@ from .statefeedback import (
     place,
     reference_gain,
 )
+from .summary import summary
+from .swingup import SwingUpDesign, swingup
 
 __all__ = [
     "PIDGains",
@@ -36,7 +44,10 @@ __all__ = [
     "pid_tune",
     "pid_spec",
     "closed_loop_poles",
-    "StateFeedback",
+    "StateFeedbackDesign",
+    "SwingUpDesign",
+    "swingup",
+    "summary",
     "controllability_matrix",
     "observability_matrix",
     "place",

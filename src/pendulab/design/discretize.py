@@ -32,30 +32,6 @@ DiscretizationMethod = Literal["zoh", "foh", "tustin", "forward", "backward"]
 METHODS: tuple[str, ...] = ("zoh", "foh", "tustin", "forward", "backward")
 
 
-def check_sample_time(A: Any, dt: float, *, limit: float = 0.5) -> float:
-    """Warn when ``dt`` is large for the fastest mode of ``A`` (``dt·max|λ| > limit``).
-
-    Rule of thumb: sample at least ~10-20 times faster than the fastest (and especially the
-    unstable) dynamics; ``dt·|λ| = 0.5`` already samples a 1/|λ| time constant only twice.
-    Returns ``dt·max|λ|``.
-    """
-    import warnings
-
-    A = np.atleast_2d(np.asarray(A, dtype=float))
-    if A.size == 0:
-        return 0.0
-    lam = float(np.max(np.abs(np.linalg.eigvals(A))))
-    r = dt * lam
-    if r > limit:
-        warnings.warn(
-            f"dt = {dt:g} s is large for the plant's fastest mode |λ| = {lam:.4g} rad/s "
-            f"(dt·|λ| = {r:.3g}); the sampled design may not carry over to the real loop: "
-            f"use dt <= {0.1 / lam:.3g} s (dt·|λ| <= 0.1)",
-            stacklevel=3,
-        )
-    return r
-
-
 def discretize(
     sys: Any,
     *,
@@ -97,7 +73,9 @@ def discretize(
     ss = to_statespace(sys)
     A, B, C, D = (np.asarray(M, dtype=float) for M in (ss.A, ss.B, ss.C, ss.D))
     T = float(dt)
-    check_sample_time(A, T)
+    from ..analysis.sampling import warn_sample_time
+
+    warn_sample_time(A, T, stacklevel=3)
     if method == "zoh":
         out = cont2discrete((A, B, C, D), T, method="zoh")
     elif method == "foh":

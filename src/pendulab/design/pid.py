@@ -167,6 +167,31 @@ class PIDDesign:
     crossover: float | None = None
     message: str = ""
     extra: dict[str, Any] = field(default_factory=dict)
+    output: str | int | None = None
+
+    def controller(self, dt: float, *, output: str | int | None = None, setpoint: float = 0.0,
+                   umin: float = -math.inf, umax: float = math.inf, wrap: bool = False):
+        """The runtime PID (:class:`pendulab.controllers.PID`) with these gains, on the error
+        ``setpoint - y[output]`` (the unity-feedback loop the design assumed).
+
+        Parameters
+        ----------
+        dt : float
+            Control period, s (forward Euler for I, backward Euler for the filtered D).
+        output : str or int, optional
+            The measured state the PID acts on; default the output the design was made for.
+        setpoint, umin, umax, wrap
+            As :class:`pendulab.controllers.PID`.
+        """
+        from ..controllers import PID
+
+        out = self.output if output is None else output
+        if out is None:
+            raise DesignError("output: name the measured state the PID acts on, e.g. "
+                              "controller(dt=0.001, output='theta')")
+        g = self.gains
+        return PID(Kp=g.Kp, Ki=g.Ki, Kd=g.Kd, Tf=g.Tf, dt=dt, output=out, setpoint=setpoint,
+                   umin=umin, umax=umax, wrap=wrap)
 
 
 def _plant_polys(plant: Any) -> tuple[np.ndarray, np.ndarray]:

@@ -207,6 +207,21 @@ class RSTDesign:
         """JSON-friendly summary."""
         return {"R": self.R.tolist(), "S": self.S.tolist(), "T": self.T}
 
+    def controller(self, dt: float | None = None, *, output: str | int, setpoint: float = 0.0,
+                   wrap: bool = False):
+        """The runtime RST controller (:class:`pendulab.controllers.RST`): ``S u = T r - R y`` on
+        ``y = y[output]``, at the design's sample time (``dt`` must agree with it when given)."""
+        from ..controllers import RST
+
+        if self.dt is not None:
+            if dt is not None and abs(dt - self.dt) > 1e-12 * self.dt:
+                raise DesignError(f"the RST was designed for dt = {self.dt:g} s, not {dt:g} s")
+            dt = self.dt
+        if dt is None:
+            raise DesignError("dt: the design does not know its sample time; pass controller(dt=...)")
+        return RST(R=list(self.R), S=list(self.S), T=[float(self.T)], dt=dt, output=output,
+                   setpoint=setpoint, wrap=wrap)
+
 
 def rst_place(
     A: Any,

@@ -28,7 +28,7 @@ import scipy.linalg
 from ..errors import DesignError, DimensionError, ParameterError
 
 __all__ = [
-    "StateFeedback",
+    "StateFeedbackDesign",
     "controllability_matrix",
     "observability_matrix",
     "place",
@@ -43,7 +43,7 @@ __all__ = [
 
 
 @dataclass(frozen=True, eq=False)
-class StateFeedback:
+class StateFeedbackDesign:
     """A state-feedback (or observer) gain with its closed-loop poles.
 
     Attributes
@@ -55,12 +55,66 @@ class StateFeedback:
     S : ndarray or None
         Riccati solution (LQR / Kalman: error covariance ``P``).
     method : str
+    dt : float or None
+        Sample time the gain was designed for, s (``dlqr``, placement on a sampled model);
+        None for a continuous-time design.
+    x_eq : ndarray or None
+        Equilibrium of the linear model (absolute state, SI units): the default set point of
+        :meth:`controller`.  Carried from ``Plant.linearize()`` by :func:`pendulab.lqr` & co.
+    state_names : tuple of str or None
+        Names of the states the gain columns act on (when designed on a named model).
+    role : {"controller", "observer"}
+        ``observer`` for :func:`observer_place` / :func:`kalman_gain` results (no controller).
     """
 
     K: np.ndarray
     poles: np.ndarray
     S: np.ndarray | None = None
     method: str = ""
+    dt: float | None = None
+    x_eq: np.ndarray | None = None
+    state_names: tuple[str, ...] | None = None
+    role: str = "controller"
+
+    def controller(self, dt: float | None = None, *, x_ref: Any = None, wrap: str | int | None = None,
+                   Ki: float = 0.0, int_state: str | int | None = None, int_ref: float = 0.0):
+        """The runtime controller ``u = -K (x - x_ref)`` (:class:`pendulab.controllers.StateFeedback`).
+
+        Parameters
+        ----------
+        dt : float, optional
+            Control period, s.  Required for a continuous-time design (the gain is then used
+            as designed, sampled with zero-order hold); for a discrete design it defaults to,
+            and must equal, the design's own ``dt``.
+        x_ref : array_like, optional
+            Set point (absolute state); default :attr:`x_eq`, else zero.
+        wrap, Ki, int_state, int_ref
+            As :class:`pendulab.controllers.StateFeedback`.
+
+        Raises
+        ------
+        DesignError
+            An observer gain, a multi-input gain, or a ``dt`` that differs from the design's.
+        """
+        from ..controllers import StateFeedback
+
+        if self.role != "controller":
+            raise DesignError(f"a {self.method} result is an observer gain L, not a controller")
+        K = np.atleast_2d(np.asarray(self.K, dtype=float))
+        if K.shape[0] != 1:
+            raise DesignError(f"the runtime controllers drive one input; this gain has {K.shape[0]} rows")
+        if self.dt is not None:
+            if dt is not None and abs(dt - self.dt) > 1e-12 * self.dt:
+                raise DesignError(f"the gain was designed for dt = {self.dt:g} s; dt = {dt:g} s would "
+                                  "run a different loop (design again at that dt)")
+            dt = self.dt
+        if dt is None:
+            raise DesignError("dt: a continuous-time design needs the control period, e.g. "
+                              "controller(dt=0.001)")
+        if x_ref is None and self.x_eq is not None:
+            x_ref = np.asarray(self.x_eq, dtype=float)
+        return StateFeedback(K=K[0], dt=dt, x_ref=x_ref, Ki=Ki, int_state=int_state, int_ref=int_ref,
+                             wrap=wrap)
 
 
 def _mat(name: str, M: Any, rows: int | None = None, cols: int | None = None) -> np.ndarray:
@@ -165,7 +219,7 @@ def acker(A: Any, B: Any, poles: Any) -> np.ndarray:
     return np.linalg.solve(Ctrb.T, en)[None, :] @ phi
 
 
-def place(A: Any, B: Any, poles: Any) -> StateFeedback:
+def place(A: Any, B: Any, poles: Any) -> StateFeedbackDesign:
     """Gain ``K`` with :math:`\\mathrm{eig}(A - BK)` = *poles*.
 
     Parameters
@@ -207,7 +261,7 @@ def place(A: Any, B: Any, poles: Any) -> StateFeedback:
             raise DesignError(f"pole placement failed: {exc}") from None
         K = np.asarray(res.gain_matrix, dtype=float)
         method = "tits-yang"
-    return StateFeedback(K=K, poles=np.linalg.eigvals(A - B @ K), method=method)
+    return StateFeedbackDesign(K=K, poles=np.linalg.eigvals(A - B @ K), method=method)
 
 
 def _qr(Q: Any, R: Any, n: int, m: int) -> tuple[np.ndarray, np.ndarray]:
@@ -247,7 +301,7 @@ def _stabilizable_check(A, B, discrete: bool) -> None:
         )
 
 
-def lqr(A: Any, B: Any, Q: Any, R: Any, *, N: Any = None) -> StateFeedback:
+def lqr(A: Any, B: Any, Q: Any, R: Any, *, N: Any = None) -> StateFeedbackDesign:
     """Continuous-time LQR gain.
 
     Parameters
@@ -263,7 +317,7 @@ def lqr(A: Any, B: Any, Q: Any, R: Any, *, N: Any = None) -> StateFeedback:
 
     Returns
     -------
-    StateFeedback
+    StateFeedbackDesign
         ``K`` (m, n), closed-loop poles, Riccati solution ``S``.
 
     Raises
@@ -288,11 +342,15 @@ def lqr(A: Any, B: Any, Q: Any, R: Any, *, N: Any = None) -> StateFeedback:
     poles = np.linalg.eigvals(A - B @ K)
     if np.any(poles.real >= 0):
         raise DesignError("LQR did not stabilize the plant; Q must make every unstable mode visible")
-    return StateFeedback(K=K, poles=poles, S=S, method="lqr")
+    return StateFeedbackDesign(K=K, poles=poles, S=S, method="lqr")
 
 
-def dlqr(A: Any, B: Any, Q: Any, R: Any) -> StateFeedback:
-    """Discrete-time LQR: :math:`K = (R + B^TSB)^{-1}B^TSA` (same checks as :func:`lqr`)."""
+def dlqr(A: Any, B: Any, Q: Any, R: Any, *, dt: float | None = None) -> StateFeedbackDesign:
+    """Discrete-time LQR: :math:`K = (R + B^TSB)^{-1}B^TSA` (same checks as :func:`lqr`).
+
+    ``dt`` (s), the sample time of the discrete model ``(A, B)``, is recorded in the result so
+    that :meth:`StateFeedbackDesign.controller` runs the gain at that period.
+    """
     A, B = _ab(A, B)
     n, m = B.shape
     Q, R = _qr(Q, R, n, m)
@@ -306,12 +364,12 @@ def dlqr(A: Any, B: Any, Q: Any, R: Any) -> StateFeedback:
     poles = np.linalg.eigvals(A - B @ K)
     if np.any(np.abs(poles) >= 1):
         raise DesignError("DLQR did not stabilize the plant; Q must make every unstable mode visible")
-    return StateFeedback(K=K, poles=poles, S=S, method="dlqr")
+    return StateFeedbackDesign(K=K, poles=poles, S=S, method="dlqr", dt=dt)
 
 
 def lqr_integral(
     A: Any, B: Any, C: Any, Q: Any, R: Any, *, dt: float | None = None
-) -> tuple[np.ndarray, np.ndarray, StateFeedback]:
+) -> tuple[np.ndarray, np.ndarray, StateFeedbackDesign]:
     """LQR with integral action on the outputs ``y = Cx``.
 
     Augmented plant (continuous): :math:`\\dot x_i = r - Cx`,
@@ -327,7 +385,7 @@ def lqr_integral(
     -------
     Kx : ndarray (m, n)
     Ki : ndarray (m, p)
-    design : StateFeedback
+    design : StateFeedbackDesign
         The augmented design (``K = [Kx, -Ki]``).
     """
     A, B = _ab(A, B)
@@ -374,7 +432,7 @@ def reference_gain(A: Any, B: Any, C: Any, K: Any, *, D: Any = None, dt: float |
         ) from None
 
 
-def observer_place(A: Any, C: Any, poles: Any) -> StateFeedback:
+def observer_place(A: Any, C: Any, poles: Any) -> StateFeedbackDesign:
     """Luenberger observer gain ``L`` (n, p) with eig(A − LC) = *poles*, by placement on the
     dual pair :math:`(A^T, C^T)`.
 
@@ -394,7 +452,8 @@ def observer_place(A: Any, C: Any, poles: Any) -> StateFeedback:
         )
     d = place(A.T, C.T, poles)
     L = d.K.T
-    return StateFeedback(K=L, poles=np.linalg.eigvals(A - L @ C), method="observer-" + d.method)
+    return StateFeedbackDesign(K=L, poles=np.linalg.eigvals(A - L @ C), method="observer-" + d.method,
+                               role="observer")
 
 
 def kalman_gain(
@@ -405,7 +464,7 @@ def kalman_gain(
     *,
     G: Any = None,
     dt: float | None = None,
-) -> StateFeedback:
+) -> StateFeedbackDesign:
     """Steady-state Kalman gain.
 
     Model: :math:`\\dot x = Ax + Bu + Gw`, :math:`y = Cx + v`, :math:`E[ww^T] = Q_n`,
@@ -415,7 +474,7 @@ def kalman_gain(
 
     Returns
     -------
-    StateFeedback
+    StateFeedbackDesign
         ``K`` is the gain ``L`` (n, p), ``S`` the error covariance ``P``.
     """
     A = _mat("A", A)
@@ -438,5 +497,5 @@ def kalman_gain(
             f"no stabilizing Kalman filter ({exc}); (A, C) must be detectable and the noise must "
             "excite every mode on the stability boundary"
         ) from None
-    return StateFeedback(K=L, poles=np.linalg.eigvals(A - L @ C), S=P,
-                         method="kalman" if dt is None else "dkalman")
+    return StateFeedbackDesign(K=L, poles=np.linalg.eigvals(A - L @ C), S=P,
+                               method="kalman" if dt is None else "dkalman", role="observer")

@@ -13,6 +13,10 @@ gyro *increment* ``ω Δt`` as input):
 The filter is parameterized by the time constant ``T`` and the sample time ``dt``, both in
 **seconds**; a ``dt`` that looks like milliseconds is refused (002's firmware used 10 ms as
 10 and got α = 0.07 instead of 0.987).
+
+The recursion is :func:`pendulab.estimation._kernels.complementary_step`, the function the
+simulator's IMU sensor and the generated C run too: the first sample starts from the
+accelerometer, ``θf(0) = θa(0)`` (unless ``theta0`` is given).
 """
 
 from __future__ import annotations
@@ -21,6 +25,7 @@ from typing import Literal
 
 import numpy as np
 
+from .. import layout as L
 from ..identify._data import as_1d
 from ._common import check_dt, check_positive, same_length
 
@@ -68,7 +73,7 @@ class ComplementaryFilter:
         self.gyro_input = gyro_input
         self.theta0 = theta0
         self.alpha = self.T / (self.T + self.dt)
-        self.x: float | None = None if theta0 is None else float(theta0)
+        self.reset()
 
     def __repr__(self) -> str:
         return (f"ComplementaryFilter(T={self.T!r}, dt={self.dt!r}, gyro_input={self.gyro_input!r}, "
@@ -76,35 +81,38 @@ class ComplementaryFilter:
 
     def reset(self) -> None:
         """Forget the state (back to ``theta0``)."""
-        self.x = None if self.theta0 is None else float(self.theta0)
+        self._st = np.zeros(L.SST_SIZE)
+        if self.theta0 is not None:
+            self._st[L.CF_X] = float(self.theta0)
+            self._st[L.CF_STARTED] = 1.0
+
+    @property
+    def x(self) -> float | None:
+        """Current estimate θf, rad (None before the first sample)."""
+        return float(self._st[L.CF_X]) if self._st[L.CF_STARTED] else None
 
     def _increment(self, gyro):
         return gyro * self.dt if self.gyro_input == "rate" else gyro
 
     def update(self, theta_a: float, gyro: float) -> float:
         """One sample: accelerometer angle (rad) and gyro rate or increment; returns θf (rad)."""
-        if self.x is None:
-            self.x = float(theta_a)
-        a = self.alpha
+        from ._kernels import complementary_step
+
         # θf(k) = α (θf(k−1) + ω(k) Δt) + (1 − α) θa(k)
-        self.x = a * (self.x + float(self._increment(gyro))) + (1.0 - a) * float(theta_a)
-        return self.x
+        return float(complementary_step(self._st, float(theta_a), float(self._increment(gyro)),
+                                        self.alpha))
 
     def filter(self, theta_a, gyro) -> np.ndarray:
-        """Offline over arrays (a linear filter, :func:`scipy.signal.lfilter`); continues from and
-        updates the current state, so chunks and single samples give the same numbers."""
-        from scipy.signal import lfilter
+        """Offline over arrays (the same step, compiled); continues from and updates the current
+        state, so chunks and single samples give the same numbers."""
+        from ._kernels import complementary_run
 
         th = as_1d(theta_a, "theta_a")
         g = as_1d(gyro, "gyro")
         same_length(theta_a=th, gyro=g)
-        if th.size == 0:
-            return th
-        a = self.alpha
-        x_prev = float(th[0]) if self.x is None else self.x
-        drive = a * self._increment(g) + (1.0 - a) * th
-        out, _ = lfilter([1.0], [1.0, -a], drive, zi=[a * x_prev])
-        self.x = float(out[-1])
+        out = np.empty(th.size)
+        complementary_run(self._st, th, np.ascontiguousarray(self._increment(g), dtype=float),
+                          self.alpha, out)
         return out
 
     def frequency_response(self, omega, *, discrete: bool = True) -> tuple[np.ndarray, np.ndarray]:

@@ -1,6 +1,8 @@
 """A simulated IMU on a pendulum hanging from a moving cart, and an estimator comparison.
 
-Kinematics (no dynamics needed: the motion is prescribed).  Rail along world X, Z up; the rod
+Kinematics (no dynamics needed: the motion is prescribed; the accelerometer reading comes from
+:func:`pendulab.estimation._kernels.imu_specific_force`, the simulator's IMU model).  Rail along
+world X, Z up; the rod
 hangs from the cart at angle θ from the **downward** vertical (as 003 measures it; θ > 0 swings
 the lower end towards +X); the IMU sits at distance ``r`` from the pivot.  Its sensor axes:
 ``z`` along the rod towards the pivot, ``y`` perpendicular to it in the swing plane (towards
@@ -84,13 +86,13 @@ def simulate_cart_imu(*, rng: np.random.Generator, duration: float = 60.0, dt: f
     theta_dd = theta_amp * (ddr * s1 + 2 * dr * ds1 + ramp * dds1)
     cart = np.sin(2.5 * tau) + 0.6 * np.sin(5.3 * tau + 1.0) + 0.4 * np.sin(9.0 * tau + 2.0)
     cart_acc = cart_acc_amp * ramp * cart / 1.8
-    c, s = np.cos(theta), np.sin(theta)
-    # sensor at p = (xc + r sinθ, −r cosθ); p̈ = (ẍc + r(θ̈ c − θ̇² s), r(θ̈ s + θ̇² c))
-    px = cart_acc + r * (theta_dd * c - theta_dot**2 * s)
-    pz = r * (theta_dd * s + theta_dot**2 * c)
-    fx, fz = px, pz + g  # specific force f = p̈ − g_vec
-    fy_s = fx * c + fz * s  # along e_y = (cos θ, sin θ)
-    fz_s = -fx * s + fz * c  # along e_z = (−sin θ, cos θ)
+    # The accelerometer model is the toolkit's one (upright convention): this rod hangs, so its
+    # upright angle is pi - theta, and the sensor's y, z axes are the body's -forward, -up axes.
+    from ._kernels import imu_specific_force
+
+    f = np.array([imu_specific_force(np.pi - th, -w, -a, ac, r, g)
+                  for th, w, a, ac in zip(theta, theta_dot, theta_dd, cart_acc, strict=True)])
+    fy_s, fz_s = -f[:, 0], -f[:, 1]
     n = t.size
     return CartImuRecord(
         t=t, theta=theta, theta_dot=theta_dot, cart_acc=cart_acc,

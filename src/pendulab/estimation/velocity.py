@@ -8,12 +8,16 @@ then the backward-Euler first-order low-pass ``1/(1 + sT)``:
 (coefficients 0.90909 / 0.09091 for T = 0.1 s, h = 0.01 s).  004's firmware smooths the
 difference with ``y(k) = α y(k−1) + (1 − α) v(k)``, α = 0.85 — the same filter with
 ``α = T/(T + h)``, i.e. ``T = α h/(1 − α)``.
+
+Both recursions are :mod:`pendulab.estimation._kernels` steps (``fd_velocity_step``,
+``lowpass_step``), the functions the simulator's velocity sensor and the generated C run too.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
+from .. import layout as L
 from ..errors import ParameterError
 from ..identify._data import as_1d
 from ._common import check_dt, check_positive
@@ -37,7 +41,7 @@ class ExponentialSmoother:
             raise ParameterError(f"alpha must be in [0, 1), got {alpha}")
         self.alpha = float(alpha)
         self.y0 = y0
-        self.y: float | None = None if y0 is None else float(y0)
+        self.reset()
 
     def __repr__(self) -> str:
         return f"ExponentialSmoother(alpha={self.alpha!r}, y0={self.y0!r})"
@@ -48,26 +52,29 @@ class ExponentialSmoother:
 
     def reset(self) -> None:
         """Back to ``y0``."""
-        self.y = None if self.y0 is None else float(self.y0)
+        self._st = np.zeros(L.SST_SIZE)
+        if self.y0 is not None:
+            self._st[L.LP_Y] = float(self.y0)
+            self._st[L.LP_STARTED] = 1.0
+
+    @property
+    def y(self) -> float | None:
+        """Current output (None before the first sample)."""
+        return float(self._st[L.LP_Y]) if self._st[L.LP_STARTED] else None
 
     def update(self, v: float) -> float:
-        """Smooth one sample."""
-        if self.y is None:
-            self.y = float(v)
-        # y(k) = α y(k−1) + (1 − α) v(k)
-        self.y = self.alpha * self.y + (1.0 - self.alpha) * float(v)
-        return self.y
+        """Smooth one sample: ``y(k) = α y(k−1) + (1 − α) v(k)``, ``y(0) = v(0)``."""
+        from ._kernels import lowpass_step
+
+        return float(lowpass_step(self._st, float(v), self.alpha))
 
     def filter(self, v) -> np.ndarray:
-        """Offline over an array (:func:`scipy.signal.lfilter`), continuing the current state."""
-        from scipy.signal import lfilter
+        """Offline over an array (the same step, compiled), continuing the current state."""
+        from ._kernels import lowpass_run
 
         v = as_1d(v, "v")
-        if v.size == 0:
-            return v
-        y_prev = float(v[0]) if self.y is None else self.y
-        out, _ = lfilter([1.0 - self.alpha], [1.0, -self.alpha], v, zi=[self.alpha * y_prev])
-        self.y = float(out[-1])
+        out = np.empty(v.size)
+        lowpass_run(self._st, v, self.alpha, out)
         return out
 
 
@@ -93,7 +100,7 @@ class FirstOrderVelocityFilter:
         self.T = check_positive("T", T, "s")
         self.h = check_dt(h, T=self.T, what="h")
         self.a = self.T / (self.T + self.h)
-        self.b = self.h / (self.T + self.h)
+        self.b = 1.0 - self.a
         self.reset()
 
     def __repr__(self) -> str:
@@ -101,28 +108,30 @@ class FirstOrderVelocityFilter:
 
     def reset(self) -> None:
         """Zero velocity, no previous position."""
-        self.x_prev: float | None = None
-        self.y = 0.0
+        self._st = np.zeros(L.SST_SIZE)
+
+    @property
+    def y(self) -> float:
+        """Current filtered velocity (per second)."""
+        return float(self._st[L.FD_V])
+
+    @property
+    def x_prev(self) -> float | None:
+        """Position of the last difference (None before the first sample)."""
+        return float(self._st[L.FD_PREV]) if self._st[L.FD_STARTED] else None
 
     def update(self, position: float) -> float:
-        """One position sample (rad or m); returns the filtered velocity (per second)."""
-        p = float(position)
-        v = 0.0 if self.x_prev is None else (p - self.x_prev) / self.h  # v(k) = (x(k) − x(k−1))/h
-        self.x_prev = p
-        # y(k) = T/(T+h) y(k−1) + h/(T+h) v(k)      (001 eq. 20)
-        self.y = self.a * self.y + self.b * v
-        return self.y
+        """One position sample (rad or m); returns the filtered velocity (per second):
+        ``v(k) = (x(k) − x(k−1))/h``, ``y(k) = T/(T+h) y(k−1) + h/(T+h) v(k)`` (001 eq. 20)."""
+        from ._kernels import fd_velocity_step
+
+        return float(fd_velocity_step(self._st, float(position), self.h, self.a, 1))
 
     def filter(self, position) -> np.ndarray:
-        """Offline over an array of positions, continuing the current state."""
-        from scipy.signal import lfilter
+        """Offline over an array of positions (the same step, compiled), continuing the state."""
+        from ._kernels import fd_velocity_run
 
         x = as_1d(position, "position")
-        if x.size == 0:
-            return x
-        prev = np.concatenate([[x[0] if self.x_prev is None else self.x_prev], x[:-1]])
-        v = (x - prev) / self.h
-        out, _ = lfilter([self.b], [1.0, -self.a], v, zi=[self.a * self.y])
-        self.x_prev = float(x[-1])
-        self.y = float(out[-1])
+        out = np.empty(x.size)
+        fd_velocity_run(self._st, x, self.h, self.a, 1, out)
         return out

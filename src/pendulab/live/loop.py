@@ -43,26 +43,11 @@ LIMITS: dict[str, Any] = {
 
 
 def gain_fields(controller, n: int) -> dict[str, float]:
-    """The operator-editable gains of ``controller`` with their current values."""
-    from ..controllers import PID, StateFeedback, SwingUpSupervisor
-
-    out: dict[str, float] = {}
-    sf = None
-    if isinstance(controller, SwingUpSupervisor):
-        out["swing_gain"] = float(controller.k)
-        sf = controller.stabilizer
-    elif isinstance(controller, StateFeedback):
-        sf = controller
-    elif isinstance(controller, PID):
-        out.update(Kp=float(controller.Kp), Ki=float(controller.Ki), Kd=float(controller.Kd),
-                   setpoint=float(controller.setpoint))
-    if sf is not None:
-        xr = np.zeros(n) if sf.x_ref is None else np.asarray(sf.x_ref, dtype=float)
-        for i in range(n):
-            out[f"K{i}"] = float(sf.K[i])
-        for i in range(n):
-            out[f"x_ref{i}"] = float(xr[i])
-    return out
+    """The operator-editable gains of ``controller`` with their current values
+    (:meth:`pendulab.controllers.Controller.tunables`)."""
+    if controller is None:
+        return {}
+    return controller.tunables(tuple(f"x{i}" for i in range(n)))
 
 
 class _Publisher:
@@ -169,24 +154,15 @@ class LiveLoop(_Publisher):
     # ------------------------------------------------------------------ controller
     def _controller_for(self, gains: dict[str, float], mode: int):
         """The controller object for ``gains`` in ``mode`` (None = actuator off)."""
-        from ..controllers import PID, StateFeedback, SwingUpSupervisor
+        from ..controllers import SwingUpSupervisor
 
         c = self.base_controller
         if mode == 0 or c is None:
             return None
-        n = len(self.state_names)
-        if isinstance(c, SwingUpSupervisor | StateFeedback):
-            sf = c.stabilizer if isinstance(c, SwingUpSupervisor) else c
-            sf = dataclasses.replace(sf, K=[gains[f"K{i}"] for i in range(n)],
-                                     x_ref=[gains[f"x_ref{i}"] for i in range(n)])
-            if isinstance(c, SwingUpSupervisor):
-                if mode == 2:
-                    return sf if sf.wrap is not None else dataclasses.replace(sf, wrap=c.theta)
-                return dataclasses.replace(c, stabilizer=sf, k=gains["swing_gain"])
-            return sf
-        if isinstance(c, PID):
-            return dataclasses.replace(c, Kp=gains["Kp"], Ki=gains["Ki"], Kd=gains["Kd"],
-                                       setpoint=gains["setpoint"])
+        c = c.with_tunables(gains, self.state_names)
+        if mode == 2 and isinstance(c, SwingUpSupervisor):  # stabilizer only
+            sf = c.stabilizer
+            return sf if sf.wrap is not None else dataclasses.replace(sf, wrap=c.theta)
         return c
 
     def _apply_controller(self) -> None:

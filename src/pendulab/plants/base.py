@@ -99,7 +99,7 @@ class Plant:
     ) -> None:
         if params is None:
             if self.default_preset is not None:
-                from .registry import get_preset
+                from .presets import get_preset
 
                 params = self.params_type(**get_preset(self.default_preset).values)
             else:
@@ -211,6 +211,20 @@ class Plant:
             f"{self.kind} has no equilibrium {at!r} (it has: {', '.join(names)})"
         )
 
+    def linear_matrices(self, at: str | None = None, *, input: str | None = None
+                        ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """``(A, B, C, D)`` of the exact linear model about an equilibrium, as numpy arrays
+        (what :meth:`linearize` wraps, without importing python-control)."""
+        plant = self.with_input(input)
+        x0, u0 = plant.equilibrium(at)
+        A, B = plant.jacobians(x0, u0)
+        outs = plant.output_names
+        C = np.zeros((len(outs), len(plant.state_names)))
+        for i, o in enumerate(outs):
+            C[i, plant.state_names.index(o)] = 1.0
+        D = np.zeros((len(outs), len(plant.input_names)))
+        return A, B, C, D
+
     def linearize(self, at: str | None = None, *, input: str | None = None) -> control.StateSpace:
         """Exact linear model about an equilibrium, as a named ``control.StateSpace``.
 
@@ -225,25 +239,26 @@ class Plant:
         -------
         control.StateSpace
             ``dx = A dx + B du``, ``y = C dx`` with ``C`` selecting the measured states and
-            every state, input and output named.
+            every state, input and output named.  The equilibrium the deviation model is taken
+            about is attached as ``sys.x_eq`` / ``sys.u_eq`` (absolute values, SI units):
+            pendulab's design functions carry it into the controller's set point, so a crane
+            designed about ``theta = pi`` regulates about pi.
         """
         import control
 
         plant = self.with_input(input)
+        A, B, C, D = plant.linear_matrices(at)
         x0, u0 = plant.equilibrium(at)
-        A, B = plant.jacobians(x0, u0)
-        outs = plant.output_names
-        C = np.zeros((len(outs), len(plant.state_names)))
-        for i, o in enumerate(outs):
-            C[i, plant.state_names.index(o)] = 1.0
-        D = np.zeros((len(outs), len(plant.input_names)))
-        return control.ss(
+        sys = control.ss(
             A, B, C, D,
             states=list(plant.state_names),
             inputs=list(plant.input_names),
-            outputs=list(outs),
+            outputs=list(plant.output_names),
             name=f"{self.kind}@{at or self.default_equilibrium}",
         )
+        sys.x_eq = x0
+        sys.u_eq = u0
+        return sys
 
     def transfer_functions(
         self, at: str | None = None, *, input: str | None = None

@@ -7,14 +7,10 @@ source (seed document table/equation, datasheet, or the reason it was chosen).
 from __future__ import annotations
 
 import importlib
-import tomllib
-from dataclasses import dataclass
-from functools import cache
-from importlib import resources
-from typing import Any
 
 from ..errors import ParameterError, unknown
 from .base import Plant
+from .presets import Preset, get_preset, presets  # noqa: F401 - re-exported
 
 __all__ = ["KINDS", "plant_kinds", "plant_class", "Preset", "presets", "get_preset", "get_plant"]
 
@@ -39,58 +35,6 @@ def plant_class(kind: str) -> type[Plant]:
         raise unknown("plant", kind, tuple(KINDS))
     mod, cls = KINDS[kind]
     return getattr(importlib.import_module(f"pendulab.plants.{mod}"), cls)
-
-
-@dataclass(frozen=True)
-class Preset:
-    """A named parameter set with the source of every value."""
-
-    name: str
-    plant: str
-    description: str
-    seed: str
-    form: str | None
-    values: dict[str, float]
-    sources: dict[str, str]
-    notes: tuple[str, ...]
-    published: dict[str, Any]
-
-
-@cache
-def presets() -> dict[str, Preset]:
-    """Every shipped preset, by name (``kind/name``)."""
-    out: dict[str, Preset] = {}
-    root = resources.files("pendulab.plants") / "presets"
-    for kind_dir in sorted(root.iterdir(), key=lambda p: p.name):
-        if not kind_dir.is_dir():
-            continue
-        for f in sorted(kind_dir.iterdir(), key=lambda p: p.name):
-            if not f.name.endswith(".toml"):
-                continue
-            data = tomllib.loads(f.read_text(encoding="utf-8"))
-            vals = {k: float(v["value"]) for k, v in data["params"].items()}
-            srcs = {k: str(v.get("source", "")) for k, v in data["params"].items()}
-            p = Preset(
-                name=data["name"],
-                plant=data["plant"],
-                description=data["description"],
-                seed=data.get("seed", ""),
-                form=data.get("form"),
-                values=vals,
-                sources=srcs,
-                notes=tuple(data.get("notes", ())),
-                published=data.get("published", {}),
-            )
-            out[p.name] = p
-    return out
-
-
-def get_preset(name: str) -> Preset:
-    """A preset by name; unknown names get a suggestion."""
-    all_ = presets()
-    if name not in all_:
-        raise unknown("preset", name, tuple(all_))
-    return all_[name]
 
 
 def get_plant(

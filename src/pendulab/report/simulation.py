@@ -89,7 +89,7 @@ def run_scenario(path: Path, overrides: list[str] | None = None) -> SimRun:
         sc = load_scenario(path, overrides=list(overrides or []))
         result = sc.simulate()
     buf = io.BytesIO()
-    plot_run(result, buf, angle=sc.run.angle, title=f"{sc.name} (nonlinear, closed loop)")
+    plot_run(result, title=f"{sc.name} (nonlinear, closed loop)").savefig(buf, format="png", dpi=110)
     msgs = list(dict.fromkeys(str(w.message) for w in caught))
     return SimRun(
         path=Path(path),

@@ -14,8 +14,8 @@ from typing import Literal
 
 import numpy as np
 
+from .. import layout as L
 from ..errors import ParameterError, PendulabError, unknown
-from . import layout as L
 
 __all__ = [
     "Actuator",
@@ -103,6 +103,14 @@ class Encoder:
     scale: float = 1.0
     noise: float = 0.0
 
+    def __post_init__(self) -> None:
+        _pos("Encoder.ppr (pulses per revolution)", self.ppr)
+        if self.quadrature not in (1, 2, 4):
+            raise ParameterError(f"Encoder.quadrature must be 1, 2 or 4 edges per pulse, got "
+                                 f"{self.quadrature!r}")
+        _pos("Encoder.scale", self.scale)
+        _pos("Encoder.noise (std, state units)", self.noise, allow_zero=True)
+
     @property
     def quantum(self) -> float:
         """Smallest measurable step, state units."""
@@ -118,6 +126,11 @@ class FDVelocity:
     source: str
     every: int = 1
     T: float = 0.0
+
+    def __post_init__(self) -> None:
+        if isinstance(self.every, bool) or not isinstance(self.every, int) or self.every < 1:
+            raise ParameterError(f"FDVelocity.every must be an integer >= 1 (samples), got {self.every!r}")
+        _pos("FDVelocity.T (filter time constant, s)", self.T, allow_zero=True)
 
 
 @dataclass(frozen=True)
@@ -149,6 +162,17 @@ class IMU:
     T: float = 0.5
     g: float = 9.81
 
+    def __post_init__(self) -> None:
+        _pos("IMU.d (distance from the pivot, m)", self.d, allow_zero=True)
+        for f in ("acc_noise", "gyro_noise"):
+            _pos(f"IMU.{f}", getattr(self, f), allow_zero=True)
+        for f in ("gyro_bias", "bias_compensation", "base_scale"):
+            v = getattr(self, f)
+            if not isinstance(v, int | float) or not math.isfinite(v):
+                raise ParameterError(f"IMU.{f} must be a finite number, got {v!r}")
+        _pos("IMU.T (complementary-filter time constant, s)", self.T)
+        _pos("IMU.g (gravity, m/s^2)", self.g)
+
 
 DistKind = Literal["pulse", "step", "sine", "random", "kick"]
 _DKIND = {"pulse": L.D_PULSE, "step": L.D_STEP, "sine": L.D_SINE, "random": L.D_RANDOM,
@@ -174,6 +198,12 @@ class Disturbance:
             raise ParameterError("disturbance kind 'kick' needs the state it changes")
         if self.kind == "pulse" and self.t1 <= self.t0:
             raise ParameterError(f"pulse disturbance needs t1 > t0, got t0={self.t0}, t1={self.t1}")
+        for f in ("t0", "t1", "amplitude", "frequency"):
+            v = getattr(self, f)
+            if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
+                raise ParameterError(f"disturbance.{f} must be a finite number, got {v!r}")
+        _pos("disturbance.t0", self.t0, allow_zero=True)
+        _pos("disturbance.frequency", self.frequency, allow_zero=True)
 
 
 @dataclass(frozen=True)
@@ -192,10 +222,12 @@ class RunSettings:
         Log one sample every ``log_every`` control periods.
     delay : bool
         One-sample computation delay (the command computed at k is applied at k+1).
-    angle : str
-        The state whose wrapped error defines the metrics and the fall.
-    angle_ref : float
-        Its reference, rad (0 = upright; pi for a hanging crane).
+    angle : str, optional
+        The state whose wrapped error defines the metrics and the fall; default the plant's
+        own pendulum angle (``plant.swing_angle``: ``alpha`` for the Furuta pendulum).
+    angle_ref : float, optional
+        Its reference, rad; default the controller's set point of that state, else its value
+        at the plant's default equilibrium (0 upright; pi for the hanging crane).
     angle_limit : float
         Stop when ``|wrap(angle - ref)|`` exceeds this (rad); 0 disables.
     seed : int
@@ -207,20 +239,48 @@ class RunSettings:
     substeps: int = 1
     log_every: int = 1
     delay: bool = False
-    angle: str = "theta"
-    angle_ref: float = 0.0
+    angle: str | None = None
+    angle_ref: float | None = None
     angle_limit: float = 0.0
     seed: int = 0
 
     def __post_init__(self) -> None:
         _pos("run.dt", self.dt)
+        if not self.dt < 1.0:
+            raise ParameterError(f"run.dt must be < 1 s (sample times are in seconds), got {self.dt!r}")
         _pos("run.duration", self.duration)
+        _pos("run.angle_limit", self.angle_limit, allow_zero=True)
+        if self.angle_ref is not None and not (isinstance(self.angle_ref, int | float)
+                                               and math.isfinite(self.angle_ref)):
+            raise ParameterError(f"run.angle_ref must be a finite angle in rad, got {self.angle_ref!r}")
         if not isinstance(self.substeps, int) or self.substeps < 1:
             raise ParameterError(f"run.substeps must be an integer >= 1, got {self.substeps!r}")
         if not isinstance(self.log_every, int) or self.log_every < 1:
             raise ParameterError(f"run.log_every must be an integer >= 1, got {self.log_every!r}")
         if self.duration < self.dt:
             raise ParameterError(f"run.duration ({self.duration}) must be >= run.dt ({self.dt})")
+
+
+    def resolved(self, plant, controller=None) -> RunSettings:
+        """These settings with ``angle`` / ``angle_ref`` filled in from the plant (and the
+        controller's set point), as :func:`simulate` uses them."""
+        import dataclasses
+
+        angle = self.angle or plant.swing_angle[0]
+        if angle not in plant.state_names:
+            raise unknown("state (run.angle)", angle, plant.state_names)
+        ref = self.angle_ref
+        if ref is None:
+            i = plant.state_names.index(angle)
+            xr = getattr(controller, "x_ref", None)
+            if xr is not None and len(xr) == len(plant.state_names):
+                ref = float(xr[i])
+            else:
+                try:
+                    ref = float(plant.equilibrium(None)[0][i])
+                except PendulabError:
+                    ref = 0.0
+        return dataclasses.replace(self, angle=angle, angle_ref=ref)
 
 
 Sensor = Encoder | FDVelocity | Gyro | IMU
@@ -255,6 +315,17 @@ class SimResult:
     mode: np.ndarray
     metrics: dict[str, float | None]
     x_final: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    state_units: tuple[str, ...] = ()
+    input_unit: str = ""
+    angle: str = ""
+    name: str = ""
+
+    def plot(self, ax=None, *, title: str | None = None):
+        """Angle, other states (one quantity per axis, with units), control and phase portrait;
+        returns the ``matplotlib.figure.Figure`` (drawn into ``ax``'s figure when given)."""
+        from .outputs import plot_run
+
+        return plot_run(self, ax=ax, title=self.name if title is None else title)
 
     def to_pandas(self):
         """The trajectory as a ``pandas.DataFrame`` (columns ``t``, states, ``<state>_meas``,
@@ -312,6 +383,7 @@ def pack(
 ) -> Packed:
     """Translate configuration objects into the kernel's arrays (names resolved)."""
     names = plant.state_names
+    run = run.resolved(plant, controller)
 
     def idx(name: str, what: str) -> int:
         if name not in names:
@@ -325,7 +397,7 @@ def pack(
     cfg[L.T_FINAL] = run.duration
     cfg[L.LOG_EVERY] = run.log_every
     cfg[L.DELAY] = float(run.delay)
-    cfg[L.ANGLE_IDX] = idx(run.angle, "run.angle")
+    cfg[L.ANGLE_IDX] = idx(str(run.angle), "run.angle")
     cfg[L.ANGLE_LIMIT] = run.angle_limit
     cfg[L.ANGLE_REF] = run.angle_ref
     cfg[L.SEED] = run.seed
@@ -402,29 +474,33 @@ def pack(
     return Packed(cfg, smode, spar, dist, ckind, cpar, cst)
 
 
-def _fastest_unstable_pole(plant) -> float:
-    """Largest positive real part of the plant's default linearization (cached per plant)."""
-    cached = getattr(plant, "_pendulab_fastest_unstable", None)
-    if cached is None:
-        try:
-            A = plant.linearize().A
-            cached = max((ev.real for ev in np.linalg.eigvals(A) if ev.real > 0), default=0.0)
-        except PendulabError:  # a plant without the default equilibrium: no check
-            cached = 0.0
-        plant._pendulab_fastest_unstable = cached
-    return cached
-
-
 def _check_rate(plant, run: RunSettings) -> None:
-    """Warn when the control period is slow relative to the plant's unstable time constant."""
-    fastest_unstable = _fastest_unstable_pole(plant)
-    if fastest_unstable > 0 and run.dt * fastest_unstable > 0.2:
-        warnings.warn(
-            f"control period {run.dt * 1e3:g} ms is slow for the unstable pole at "
-            f"{fastest_unstable:.3g} rad/s (dt * p = {run.dt * fastest_unstable:.2f} > 0.2): "
-            "the sampled loop may not be able to hold it",
-            stacklevel=3,
-        )
+    """Warn when the control period breaks the sample-time rule for the plant's unstable pole
+    (:func:`pendulab.analysis.sampling.warn_sample_time` on the default linearization)."""
+    A = getattr(plant, "_pendulab_A_default", None)
+    if A is None:
+        try:
+            A = plant.linear_matrices()[0]
+        except PendulabError:  # a plant without the default equilibrium: no check
+            A = np.zeros((0, 0))
+        plant._pendulab_A_default = A
+    if A.size:
+        from ..analysis.sampling import warn_sample_time
+
+        warn_sample_time(A, run.dt, stacklevel=4)
+
+
+def _run_settings(run: RunSettings | None, controller, dt: float | None, duration: float | None
+                  ) -> RunSettings:
+    if run is not None:
+        if dt is not None or duration is not None:
+            raise ParameterError("give either run=RunSettings(...) or dt/duration, not both")
+        return run
+    if dt is None:
+        dt = getattr(controller, "dt", None) or 1e-3
+    if duration is None:
+        return RunSettings(dt=float(dt))
+    return RunSettings(dt=float(dt), duration=float(duration))
 
 
 def simulate(
@@ -432,10 +508,13 @@ def simulate(
     controller,
     x0: Sequence[float],
     *,
+    duration: float | None = None,
+    dt: float | None = None,
     run: RunSettings | None = None,
     actuator: Actuator | None = None,
     sensors: Sequence[Sensor] = (),
     disturbances: Sequence[Disturbance] = (),
+    name: str = "",
 ) -> SimResult:
     """Simulate the sampled-data closed loop with the compiled fixed-step engine.
 
@@ -444,17 +523,41 @@ def simulate(
     plant : pendulab.plants.base.Plant
         The continuous nonlinear plant (its generated dynamics are integrated).
     controller : pendulab.controllers.Controller or None
-        Discrete controller running every ``run.dt`` with zero-order hold.
+        Discrete controller running every ``dt`` with zero-order hold (e.g.
+        ``pendulab.lqr(sys, Q, R).controller(dt=0.001)``).
     x0 : sequence of float
-        Initial state.
+        Initial state (absolute, SI units, the plant's state order).
+    duration : float, optional
+        Simulated time, s (default 5).
+    dt : float, optional
+        Control period, s (default the controller's ``dt``).
+    run : RunSettings, optional
+        All run settings at once (instead of ``dt``/``duration``): RK4 sub-steps, logging,
+        computation delay, the metrics' angle and reference, the fall limit, the noise seed.
+    actuator : Actuator, optional
+        Saturation, dead zone, PWM, bridge drop, current limit.
+    sensors : sequence of Encoder, FDVelocity, Gyro, IMU
+        What the controller measures (default: the exact state).
+    disturbances : sequence of Disturbance
+    name : str
+        Shown in the plot's title.
 
     Returns
     -------
     SimResult
+        ``t``, ``x``, ``y``, ``u_cmd``, ``u``, ``mode``, ``metrics``; ``to_pandas()``, ``plot()``.
+
+    Raises
+    ------
+    MissingExtraError
+        numba is not installed (``pip install 'pendulab[sim]'``).
     """
+    from .._jit import require_numba
+
+    require_numba("simulation")
     from .kernels import kernel_module
 
-    run = run or RunSettings()
+    run = _run_settings(run, controller, dt, duration).resolved(plant, controller)
     actuator = actuator or Actuator()
     x = np.array(x0, dtype=float)
     n = len(plant.state_names)
@@ -486,7 +589,14 @@ def simulate(
         mode=log_m[:nlog].astype(int),
         metrics=metrics_dict(metrics),
         x_final=x,
+        **_units(plant, run, name),
     )
+
+
+def _units(plant, run: RunSettings, name: str) -> dict:
+    return {"state_units": tuple(plant.signal(s).unit for s in plant.state_names),
+            "input_unit": plant.signal(plant.input_names[0]).unit, "angle": str(run.angle),
+            "name": name}
 
 
 def simulate_reference(
@@ -503,9 +613,10 @@ def simulate_reference(
     actuator code as :func:`simulate` (called sample by sample)."""
     from scipy.integrate import solve_ivp
 
-    from ._engine import actuate, controller_step
+    from ..controllers._kernels import controller_step
+    from ._engine import actuate
 
-    run = run or RunSettings()
+    run = (run or RunSettings()).resolved(plant, controller)
     actuator = actuator or Actuator()
     pk = pack(plant, controller, run, actuator, (), ())
     cst = pk.cst.copy()
@@ -528,7 +639,7 @@ def simulate_reference(
     X = np.array(xs)
     U = np.array(us)
     return SimResult(plant.state_names, plant.input_names[0], np.array(ts), X, X.copy(), U, U,
-                     np.zeros(len(ts), dtype=int), {}, x)
+                     np.zeros(len(ts), dtype=int), {}, x, **_units(plant, run, ""))
 
 
 class Stepper:
@@ -542,10 +653,13 @@ class Stepper:
     def __init__(self, plant, controller, x0, *, run: RunSettings | None = None,
                  actuator: Actuator | None = None, sensors: Sequence[Sensor] = (),
                  disturbances: Sequence[Disturbance] = ()) -> None:
+        from .._jit import require_numba
+
+        require_numba("the real-time loop")
         from .kernels import kernel_module
 
         self.plant = plant
-        self.run = run or RunSettings(duration=1e9)
+        self.run = (run or RunSettings(duration=1e9)).resolved(plant, controller)
         self.actuator = actuator or Actuator()
         self.sensors = tuple(sensors)
         self.disturbances = tuple(disturbances)
@@ -562,7 +676,7 @@ class Stepper:
         self.x = self._x0.copy()
         n = self.x.size
         self.cst = self._pk.cst.copy()
-        self.sst = np.zeros((n, 4))
+        self.sst = np.zeros((n, L.SST_SIZE))
         self.hold = np.zeros(5)
         self.metrics = np.zeros(L.M_SIZE)
         self.k = 0

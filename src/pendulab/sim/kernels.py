@@ -27,8 +27,10 @@ import numpy as np
 from numba import njit
 
 from pendulab.plants._generated.{form} import rhs_into as _rhs_py
-from pendulab.sim._engine import actuate, controller_step, sense, wrap
-from pendulab.sim.layout import *  # noqa: F403
+from pendulab._jit import wrap
+from pendulab.controllers._kernels import controller_step
+from pendulab.layout import *  # noqa: F403
+from pendulab.sim._engine import actuate, sense
 
 rhs = njit(cache=True, inline="always", error_model="numpy")(_rhs_py)
 NX = {nx}  # number of states (a compile-time constant for the loops)
@@ -218,7 +220,7 @@ def run(x, par, cfg, smode, spar, dist, ckind, cpar, cst, log_t, log_x, log_y, l
         metrics):
     """A whole run from t = 0 (x is advanced in place); returns the number of logged samples."""
     n = x.size
-    sst = np.zeros((n, 4))
+    sst = np.zeros((n, SST_SIZE))
     hold = np.zeros(5)
     init(x, cfg, hold, metrics)
     nsteps = int(np.round(cfg[T_FINAL] / cfg[TS]))
@@ -270,14 +272,15 @@ def kernel_module(form: str) -> ModuleType:
     from ..plants import _generated  # noqa: F401 - the package must be importable
 
     gen_path = Path(str(gen.__file__))
-    from . import _engine, layout
+    from .. import _jit, layout
+    from ..controllers import _kernels as ck
+    from ..estimation import _kernels as ek
+    from . import _engine
 
-    digest = hashlib.sha256(
-        src.encode()
-        + gen_path.read_bytes()
-        + Path(_engine.__file__).read_bytes()
-        + Path(layout.__file__).read_bytes()
-    ).hexdigest()[:16]
+    h = hashlib.sha256(src.encode() + gen_path.read_bytes())
+    for m in (_engine, layout, _jit, ck, ek):  # everything the kernel inlines
+        h.update(Path(str(m.__file__)).read_bytes())
+    digest = h.hexdigest()[:16]
     d = cache_dir() / "kernels"
     d.mkdir(parents=True, exist_ok=True)
     name = f"pendulab_kernel_{form}_{digest}"

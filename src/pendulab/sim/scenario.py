@@ -6,8 +6,8 @@
     [plant]                # kind, optional preset/form/input, parameter overrides
     kind = "cartpole"
     params = { m = 0.2 }
-    [controller]           # state-feedback | lqr | place | pid | rst | swing-up | none
-    type = "lqr"
+    [controller]           # state-feedback | lqr | dlqr | place | pid | rst | swing-up | none
+    type = "dlqr"          # lqr, place: continuous designs; dlqr: discrete on the ZOH model
     Q = [1, 0, 10, 0]      # diagonal, or a matrix (list of rows)
     R = 1
     [actuator]             # u_max, dead_zone, dead_zone_comp, pwm_bits, bridge_drop, current_limit
@@ -37,6 +37,7 @@ Every key is checked on load; errors name the key, e.g.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import tomllib
 from dataclasses import dataclass, field
@@ -122,6 +123,8 @@ class Scenario:
     outputs: dict = field(default_factory=dict)
     data: dict = field(default_factory=dict)
     design: dict = field(default_factory=dict)
+    #: equilibrium the controller was designed about (None: the plant's default)
+    at: str | None = None
 
     def simulate(self):
         """One run of this scenario (compiled engine)."""
@@ -140,7 +143,11 @@ class Scenario:
 
 
 def apply_overrides(data: dict, overrides: list[str] | dict[str, Any] | None) -> dict:
-    """Apply ``key.sub=value`` overrides (values parsed as TOML, else kept as strings)."""
+    """Apply ``key.sub=value`` overrides (values parsed as TOML, else kept as strings).
+
+    A bare key is a plant parameter, as in every other command: ``m=0.3`` means
+    ``plant.params.m=0.3``; a dotted key names any scenario key (``run.dt=0.002``).
+    """
     import copy
 
     data = copy.deepcopy(data)
@@ -159,6 +166,8 @@ def apply_overrides(data: dict, overrides: list[str] | dict[str, Any] | None) ->
         items = parsed
     for key, val in items:
         node = data
+        if "." not in key:
+            key = f"plant.params.{key}"
         parts = key.split(".")
         for p in parts[:-1]:
             node = node.setdefault(p, {})
@@ -199,58 +208,74 @@ def _plant(data: dict):
         raise ScenarioError(f"plant: {exc}") from None
 
 
-def _design_state_feedback(where: str, c: dict, plant, dt: float) -> tuple[np.ndarray, dict]:
-    """K from a state-feedback, lqr or place table, designed on the linear model."""
+_SF_TYPES = ("state-feedback", "lqr", "dlqr", "place")
+
+
+def _design_state_feedback(where: str, c: dict, plant, dt: float):
+    """The design result of a ``state-feedback | lqr | dlqr | place`` table (pendulab.design).
+
+    ``lqr`` and ``place`` are continuous-time designs on the linear model (the gain is then run
+    sampled at ``run.dt``); ``dlqr`` is the discrete LQR on the ZOH model at ``run.dt``.
+    """
     from ..design import statefeedback as sfd
     from ..design.discretize import discretize
 
     n = len(plant.state_names)
     kind = c.get("type")
+    if "discrete" in c:
+        raise ScenarioError(f"{where}discrete: removed; say type = \"dlqr\" (discrete LQR on the ZOH "
+                            "model at run.dt) or type = \"lqr\" (continuous)")
     at = c.get("at")
     try:
         lin = plant.linearize(at)
     except PendulabError as exc:
         raise ScenarioError(f"{where}at: {exc}") from None
-    info: dict[str, Any] = {"type": kind}
+    meta: dict[str, Any] = {"x_eq": np.asarray(lin.x_eq, dtype=float),
+                            "state_names": tuple(plant.state_names)}
     try:
         if kind == "state-feedback":
             K = _vector(f"{where}K", c.get("K"), n, "states")
-        elif kind == "lqr":
+            return sfd.StateFeedbackDesign(K=K.reshape(1, -1), method="given", dt=dt,
+                                           poles=np.linalg.eigvals(lin.A - lin.B @ K.reshape(1, -1)),
+                                           **meta)
+        if kind in ("lqr", "dlqr"):
             Q = _matrix(f"{where}Q", c.get("Q", [1.0] * n), n, "states")
             R = np.atleast_2d(_num(f"{where}R", c.get("R", 1.0)))
             if R[0, 0] <= 0:
                 raise ScenarioError(f"{where}R: must be > 0, got {R[0, 0]}")
-            if c.get("discrete", True):
+            if kind == "dlqr":
                 d = discretize(lin, dt=dt, method="zoh")
-                res = sfd.dlqr(d.A, d.B, Q, R)
-                info["method"] = f"dlqr on the ZOH model at dt = {dt} s"
-            else:
-                res = sfd.lqr(lin.A, lin.B, Q, R)
-                info["method"] = "continuous lqr"
-            K = np.ravel(res.K)
-            info["design_poles"] = [complex(p) for p in res.poles]
-        elif kind == "place":
+                return dataclasses.replace(sfd.dlqr(d.A, d.B, Q, R, dt=dt), **meta)
+            return dataclasses.replace(sfd.lqr(lin.A, lin.B, Q, R), **meta)
+        if kind == "place":
             poles = c.get("poles")
             if not isinstance(poles, list) or len(poles) != n:
                 raise ScenarioError(f"{where}poles: expected {n} poles (strings like \"-3+2j\" allowed)")
             pl = [complex(str(p).replace(" ", "")) for p in poles]
-            K = np.ravel(sfd.place(lin.A, lin.B, pl).K)
-            info["method"] = "continuous pole placement"
-        else:
-            raise ScenarioError(f"{where}type: expected state-feedback, lqr or place, got {kind!r}")
+            return dataclasses.replace(sfd.place(lin.A, lin.B, pl), **meta)
+        raise ScenarioError(f"{where}type: expected one of {', '.join(_SF_TYPES)}, got {kind!r}")
     except PendulabError as exc:
         if isinstance(exc, ScenarioError):
             raise
         raise ScenarioError(f"{where.rstrip('.')}: {exc}") from None
-    cl = np.linalg.eigvals(lin.A - lin.B @ K.reshape(1, -1))
-    info["x_eq"] = plant.equilibrium(at)[0].tolist()
-    info["K"] = K.tolist()
-    info["closed_loop_poles"] = [complex(p) for p in cl]
-    return K, info
+
+
+def _design_info(d, plant, at) -> dict[str, Any]:
+    """What the scenario's design did (for reports and ``simulate --json``)."""
+    A, B = plant.linear_matrices(at)[:2]
+    K = np.atleast_2d(d.K)
+    method = {"dlqr": f"dlqr on the ZOH model at dt = {d.dt} s", "lqr": "continuous lqr",
+              "given": "gains as given"}.get(d.method, f"continuous pole placement ({d.method})")
+    info: dict[str, Any] = {"method": method, "x_eq": np.asarray(d.x_eq).tolist(), "K": K[0].tolist(),
+                            "closed_loop_poles": [complex(p) for p in np.linalg.eigvals(A - B @ K)]}
+    if d.method in ("lqr", "dlqr"):
+        info["design_poles"] = [complex(p) for p in d.poles]
+    return info
 
 
 def _controller(data: dict, plant, run: RunSettings, actuator: Actuator):
     from .. import controllers as C
+    from ..design.swingup import swingup
 
     c = data.get("controller", {"type": "none"})
     if not isinstance(c, dict):
@@ -262,11 +287,12 @@ def _controller(data: dict, plant, run: RunSettings, actuator: Actuator):
         x_ref = _vector("controller.x_ref", c["x_ref"], n, "states")
     if kind == "none":
         return None, {"type": "none"}
-    if kind in ("state-feedback", "lqr", "place"):
+    if kind in _SF_TYPES:
         _keys("controller.", c, {"type", "K", "Q", "R", "poles", "at", "discrete", "x_ref", "wrap"})
-        K, info = _design_state_feedback("controller.", c, plant, run.dt)
-        x_ref = info["x_eq"] if x_ref is None else x_ref  # regulate about the design equilibrium
-        return C.StateFeedback(K, run.dt, x_ref=x_ref, wrap=c.get("wrap")), info
+        d = _design_state_feedback("controller.", c, plant, run.dt)
+        info = {"type": kind, **_design_info(d, plant, c.get("at"))}
+        # regulate about the design equilibrium unless the table says otherwise
+        return d.controller(run.dt if d.dt is None else None, x_ref=x_ref, wrap=c.get("wrap")), info
     if kind == "pid":
         _keys("controller.", c, {"type", "Kp", "Ki", "Kd", "Tf", "output", "setpoint", "umin",
                                  "umax", "wrap"})
@@ -298,26 +324,30 @@ def _controller(data: dict, plant, run: RunSettings, actuator: Actuator):
                                  "stabilizer", "use_cos"})
         st = c.get("stabilizer")
         if not isinstance(st, dict):
-            raise ScenarioError("controller.stabilizer: required table (type = lqr|place|state-feedback)")
-        K, info = _design_state_feedback("controller.stabilizer.", st, plant, run.dt)
-        J, mgl = plant.energy_constants()
-        th_name, tdn = plant.swing_angle
-        bsign = float(np.sign(plant.linearize().B[plant.state_names.index(tdn), 0])) or 1.0
-        sup = C.SwingUpSupervisor(
-            stabilizer=C.StateFeedback(K, run.dt, x_ref=x_ref),
-            theta=th_name, theta_dot=tdn,
-            law=c.get("law", "energy"), k=_num("controller.k", c.get("k", 1.0)),
-            n=_num("controller.n", c.get("n", 5.0)),
-            J=_num("controller.J", c.get("J", J)), mgl=_num("controller.mgl", c.get("mgl", mgl)),
-            u_max=_num("controller.u_max", c.get("u_max", actuator.u_max)), b_sign=bsign,
-            use_cos=bool(c.get("use_cos", plant.swing_uses_cos)),
-            on=_num("controller.on", c.get("on", 0.2)), off=_num("controller.off", c.get("off", 0.3)),
-        )
+            raise ScenarioError(f"controller.stabilizer: required table (type = {' | '.join(_SF_TYPES)})")
+        d = _design_state_feedback("controller.stabilizer.", st, plant, run.dt)
+        info = _design_info(d, plant, st.get("at"))
+        stab = d.controller(run.dt if d.dt is None else None, x_ref=x_ref)
+        if x_ref is None:
+            stab = dataclasses.replace(stab, x_ref=None)  # caught upright, whatever the design point
+        try:
+            sd = swingup(
+                plant, stab, law=c.get("law", "energy"), k=_num("controller.k", c.get("k", 1.0)),
+                n=_num("controller.n", c.get("n", 5.0)),
+                u_max=_num("controller.u_max", c.get("u_max", actuator.u_max)),
+                on=_num("controller.on", c.get("on", 0.2)), off=_num("controller.off", c.get("off", 0.3)),
+                J=_num("controller.J", c["J"]) if "J" in c else None,
+                mgl=_num("controller.mgl", c["mgl"]) if "mgl" in c else None,
+                use_cos=bool(c["use_cos"]) if "use_cos" in c else None,
+            )
+        except PendulabError as exc:
+            raise ScenarioError(f"controller: {exc}") from None
+        sup = sd.controller(run.dt)
         info.update({"type": "swing-up", "law": sup.law, "k": sup.k, "J": sup.J, "mgl": sup.mgl,
-                     "b_sign": bsign, "window": [sup.on, sup.off]})
+                     "b_sign": sup.b_sign, "window": [sup.on, sup.off]})
         return sup, info
     raise ScenarioError(
-        f"controller.type: unknown {kind!r} (valid: none, state-feedback, lqr, place, pid, rst, swing-up)"
+        f"controller.type: unknown {kind!r} (valid: none, {', '.join(_SF_TYPES)}, pid, rst, swing-up)"
     )
 
 
@@ -357,14 +387,13 @@ def parse_scenario(data: dict) -> Scenario:
     r = data.get("run", {})
     _keys("run.", r, {"dt", "duration", "substeps", "log_every", "delay", "angle", "angle_ref",
                       "angle_limit", "seed"})
-    angle = r.get("angle", plant.swing_angle[0])
-    ref_default = math.pi if plant.default_equilibrium == "down" and plant.kind == "crane" else 0.0
+    angle = r.get("angle")
     try:
         run = RunSettings(
             dt=float(r.get("dt", 1e-3)), duration=float(r.get("duration", 5.0)),
             substeps=int(r.get("substeps", 1)), log_every=int(r.get("log_every", 1)),
-            delay=bool(r.get("delay", False)), angle=angle,
-            angle_ref=float(r.get("angle_ref", ref_default)),
+            delay=bool(r.get("delay", False)), angle=None if angle is None else str(angle),
+            angle_ref=float(r["angle_ref"]) if "angle_ref" in r else None,
             angle_limit=float(r.get("angle_limit", 0.0)), seed=int(r.get("seed", 0)),
         )
         a = data.get("actuator", {})
@@ -374,9 +403,10 @@ def parse_scenario(data: dict) -> Scenario:
         actuator = Actuator(**a)
     except PendulabError as exc:
         raise ScenarioError(str(exc)) from None
-    if run.angle not in plant.state_names:
+    if run.angle is not None and run.angle not in plant.state_names:
         raise ScenarioError(f"run.angle: {run.angle!r} is not a state of {plant.kind}")
     controller, design = _controller(data, plant, run, actuator)
+    run = run.resolved(plant, controller)  # the plant's pendulum angle, the controller's set point
     sensors = _sensors(data, plant, run)
     dists = []
     for i, d in enumerate(data.get("disturbances", [])):
@@ -411,4 +441,12 @@ def parse_scenario(data: dict) -> Scenario:
         name=str(data.get("name", "scenario")), description=str(data.get("description", "")),
         plant=plant, controller=controller, x0=x0, run=run, actuator=actuator, sensors=sensors,
         disturbances=tuple(dists), sweep=sweep, outputs=outs, data=data, design=design,
+        at=_design_at(data),
     )
+
+
+def _design_at(data: dict) -> str | None:
+    c = data.get("controller", {})
+    if isinstance(c, dict) and isinstance(c.get("stabilizer"), dict):
+        c = c["stabilizer"]
+    return c.get("at") if isinstance(c, dict) else None

@@ -1,80 +1,425 @@
-"""Monte Carlo sweeps of a scenario on Dask: many trials per task, metrics only.
+"""Monte Carlo sweeps: many trials of one closed loop, metrics only.
 
-Trials are sampled up front from the sweep seed (initial states and parameters), trial ``i``
-uses noise seed ``seed + i``, and tasks carry contiguous batches of trials: the per-trial
-results are therefore identical whatever the number of workers or the batch size.
-Trajectories are never stored; each task returns a (batch x metrics) array.
+.. code-block:: python
+
+    import pendulab as pl
+    sw = pl.Sweep("examples/cartpole-lqr-sweep.toml",
+                  initial={"theta": pl.Uniform(-0.3, 0.3)},
+                  params={"m": pl.ScaleUniform(0.8, 1.2)})
+    res = sw.run(10_000)                 # in this process, on every core
+    res = sw.run(10_000, executor="tcp://127.0.0.1:8786")   # on a running Dask scheduler
+
+Trials are sampled up front from the sweep seed (initial states and parameters; trial ``i``
+gets the same numbers whatever the number of trials), trial ``i`` uses noise seed
+``seed + i``, and batches are contiguous: the per-trial results are therefore identical in
+this process, on a local Dask cluster or on a remote scheduler, whatever the batch size.
+Trajectories are never stored; each batch returns a (batch x metrics) array.
 """
 
 from __future__ import annotations
 
 import math
-import sys
+import os
 import time
+from collections.abc import Mapping
 from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
 
 import numpy as np
 
-from ..errors import PendulabError, ScenarioError
-from . import layout as L
+from .. import layout as L
+from ..errors import ParameterError, PendulabError, ScenarioError, unknown
 from .engine import metrics_dict, pack
 
-__all__ = ["sample_trials", "run_trials", "sweep", "SweepResult"]
+__all__ = ["Uniform", "Normal", "ScaleUniform", "Distribution", "Sweep", "SweepResult",
+           "sample_trials", "run_trials", "sweep"]
 
 
-def sample_trials(sc, trials: int, seed: int) -> tuple[np.ndarray, np.ndarray, dict[str, np.ndarray]]:
-    """Initial states ``X0 (N, n)``, parameter vectors ``PAR (N, p)`` and the sampled columns."""
-    plant = sc.plant
-    names = plant.state_names
-    X0 = np.tile(sc.x0, (trials, 1))
-    cols: dict[str, np.ndarray] = {}
-    specs = [(f"sweep.initial.{k}", k, v) for k, v in sc.sweep.get("initial", {}).items()]
-    specs += [(f"sweep.params.{k}", k, v) for k, v in sc.sweep.get("params", {}).items()]
-    # one uniform row per trial, drawn row by row: trial i gets the same numbers whatever the
-    # total number of trials (so a sweep of 200 is the first 200 trials of a sweep of 10 000)
-    U = np.random.default_rng(seed).random((trials, max(len(specs), 1)))
+def _finite(where: str, v: Any) -> float:
+    if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
+        raise ParameterError(f"{where}: expected a finite number, got {v!r}")
+    return float(v)
 
-    def draw(j: int, where: str, spec: dict, nominal: float) -> np.ndarray:
+
+@dataclass(frozen=True)
+class Uniform:
+    """Uniform on ``[low, high]`` (absolute value: an initial state in rad, a mass in kg)."""
+
+    low: float
+    high: float
+
+    def __post_init__(self) -> None:
+        lo, hi = _finite("Uniform.low", self.low), _finite("Uniform.high", self.high)
+        if lo > hi:
+            raise ParameterError(f"Uniform: low must be <= high, got [{lo}, {hi}]")
+
+    def draw(self, u: np.ndarray, nominal: float) -> np.ndarray:
+        """Values from uniform numbers ``u`` in [0, 1)."""
+        return self.low + (self.high - self.low) * u
+
+
+@dataclass(frozen=True)
+class Normal:
+    """Normal with ``mean`` and standard deviation ``std`` (absolute values)."""
+
+    mean: float
+    std: float
+
+    def __post_init__(self) -> None:
+        _finite("Normal.mean", self.mean)
+        if _finite("Normal.std", self.std) < 0:
+            raise ParameterError(f"Normal: std must be >= 0, got {self.std}")
+
+    def draw(self, u: np.ndarray, nominal: float) -> np.ndarray:
+        """Values from uniform numbers ``u`` in [0, 1) (inverse CDF)."""
         from scipy.special import ndtri
 
-        if not isinstance(spec, dict) or len(spec) != 1:
-            raise ScenarioError(f"{where}: expected one of uniform, normal, scale_uniform = [a, b]")
-        (kind, ab), = spec.items()
-        if not (isinstance(ab, list) and len(ab) == 2):
-            raise ScenarioError(f"{where}.{kind}: expected [a, b]")
-        a, b = float(ab[0]), float(ab[1])
-        u = U[:, j]
-        if kind == "uniform":
-            return a + (b - a) * u
-        if kind == "normal":
-            return a + b * ndtri(u)
-        if kind == "scale_uniform":
-            return nominal * (a + (b - a) * u)
-        raise ScenarioError(f"{where}: unknown distribution {kind!r} (uniform, normal, scale_uniform)")
+        return self.mean + self.std * ndtri(u)
 
-    base = plant.params
-    pvals = {}
-    for j, (where, k, spec) in enumerate(specs):
-        if where.startswith("sweep.initial."):
-            i = names.index(k)
-            X0[:, i] = draw(j, where, spec, sc.x0[i])
-            cols[f"x0_{k}"] = X0[:, i]
+
+@dataclass(frozen=True)
+class ScaleUniform:
+    """The nominal value times a factor uniform on ``[low, high]`` (``ScaleUniform(0.8, 1.2)``:
+    a ±20 % error)."""
+
+    low: float
+    high: float
+
+    def __post_init__(self) -> None:
+        lo, hi = _finite("ScaleUniform.low", self.low), _finite("ScaleUniform.high", self.high)
+        if lo > hi:
+            raise ParameterError(f"ScaleUniform: low must be <= high, got [{lo}, {hi}]")
+
+    def draw(self, u: np.ndarray, nominal: float) -> np.ndarray:
+        """Values from uniform numbers ``u`` in [0, 1)."""
+        return nominal * (self.low + (self.high - self.low) * u)
+
+
+Distribution = Uniform | Normal | ScaleUniform
+_TOML_DIST: dict[str, type[Distribution]] = {"uniform": Uniform, "normal": Normal,
+                                             "scale_uniform": ScaleUniform}
+
+
+def distribution(spec: Any, where: str) -> Distribution:
+    """A :data:`Distribution` from itself or the TOML form ``{uniform = [a, b]}``."""
+    if isinstance(spec, Uniform | Normal | ScaleUniform):
+        return spec
+    if not isinstance(spec, Mapping) or len(spec) != 1:
+        raise ScenarioError(f"{where}: expected one of uniform, normal, scale_uniform = [a, b] "
+                            "(or a pendulab.Uniform/Normal/ScaleUniform)")
+    ((kind, ab),) = spec.items()
+    if kind not in _TOML_DIST:
+        raise unknown(f"distribution ({where})", str(kind), tuple(_TOML_DIST))
+    if not (isinstance(ab, list | tuple) and len(ab) == 2):
+        raise ScenarioError(f"{where}.{kind}: expected [a, b]")
+    try:
+        d: Distribution = _TOML_DIST[kind](*ab)
+        return d
+    except ParameterError as exc:
+        raise ScenarioError(f"{where}: {exc}") from None
+
+
+@dataclass
+class SweepResult:
+    """Per-trial metrics and the summary of a sweep.
+
+    Attributes
+    ----------
+    trials : pandas.DataFrame
+        One row per trial: trial index, sampled values (``x0_<state>``, ``p_<param>``), metrics.
+    summary : dict
+        Success rate and its definition, falls, percentiles, rates, where it ran.
+    seconds : float
+        Wall time of the trials (connection and compilation excluded).
+    """
+
+    trials: Any
+    summary: dict
+    seconds: float
+
+
+class Sweep:
+    """A Monte Carlo sweep of one closed loop, validated at construction.
+
+    Parameters
+    ----------
+    scenario : Scenario, str or Path, optional
+        A loaded scenario or a scenario TOML file: plant, controller, initial state, run
+        settings, actuator, sensors, disturbances (and its ``[sweep]`` table as defaults).
+    initial : dict of state -> Distribution, optional
+        Random initial states (absolute values).
+    params : dict of parameter -> Distribution, optional
+        Random plant parameters.
+    seed : int
+        Sampling seed; trial ``i`` also uses noise seed ``seed + i``.
+    success_angle : float
+        A trial succeeds when it does not fall, stays finite and ends within this angle of its
+        reference, rad.
+    plant, controller, x0, run, actuator, sensors, disturbances
+        The parts, when no scenario is given (as :func:`pendulab.simulate` takes them).
+
+    Raises
+    ------
+    UnknownNameError
+        An unknown state or parameter name (with a did-you-mean suggestion).
+    ParameterError, ScenarioError
+        A bad distribution or a loop without a controller.
+    """
+
+    def __init__(self, scenario: Any = None, *, initial: Mapping[str, Any] | None = None,
+                 params: Mapping[str, Any] | None = None, seed: int | None = None,
+                 success_angle: float | None = None, plant: Any = None, controller: Any = None,
+                 x0: Any = None, run: Any = None, actuator: Any = None, sensors: Any = (),
+                 disturbances: Any = ()) -> None:
+        from .engine import Actuator, RunSettings
+
+        table: dict[str, Any] = {}
+        if scenario is not None:
+            if isinstance(scenario, str | Path):
+                from .scenario import load_scenario
+
+                scenario = load_scenario(scenario)
+            if plant is not None or controller is not None:
+                raise ParameterError("give a scenario or its parts (plant, controller, ...), not both")
+            table = dict(scenario.sweep)
+            plant, controller, x0 = scenario.plant, scenario.controller, scenario.x0
+            run, actuator = scenario.run, scenario.actuator
+            sensors, disturbances = scenario.sensors, scenario.disturbances
+            self.name = scenario.name
         else:
-            pvals[k] = draw(j, where, spec, getattr(base, k))
-    cols.update({f"p_{k}": v for k, v in pvals.items()})
-    gen_names = plant.generated.PARAMS
-    if pvals:
-        PAR = np.empty((trials, len(gen_names)))
-        for t in range(trials):
-            vals = base.replace(**{k: float(v[t]) for k, v in pvals.items()}).values()
-            PAR[t] = [vals[nm] for nm in gen_names]
-    else:
-        PAR = np.tile(plant.param_vector, (trials, 1))
-    return X0, PAR, cols
+            self.name = "sweep"
+            if plant is None:
+                raise ParameterError("Sweep: give a scenario, or plant= and controller=")
+        if controller is None:
+            raise ScenarioError("sweep: the loop has no controller")
+        n = len(plant.state_names)
+        x0 = np.array(plant.equilibrium(None)[0] if x0 is None else x0, dtype=float)
+        if x0.shape != (n,) or not np.all(np.isfinite(x0)):
+            raise ParameterError(f"x0: expected {n} finite values for states {plant.state_names}")
+        self.plant, self.controller, self.x0 = plant, controller, x0
+        self.run_settings = (run or RunSettings(dt=controller.dt)).resolved(plant, controller)
+        self.actuator = actuator or Actuator()
+        self.sensors, self.disturbances = tuple(sensors), tuple(disturbances)
+        init = table.get("initial", {}) if initial is None else initial
+        pars = table.get("params", {}) if params is None else params
+        self.initial: dict[str, Distribution] = {}
+        for k, v in init.items():
+            if k not in plant.state_names:
+                raise unknown(f"state of {plant.kind} (sweep initial)", k, plant.state_names)
+            self.initial[k] = distribution(v, f"sweep.initial.{k}")
+        names = plant.params_type.field_names()
+        self.params: dict[str, Distribution] = {}
+        for k, v in pars.items():
+            if k not in names:
+                raise unknown(f"parameter of {plant.kind} (sweep params)", k, names)
+            self.params[k] = distribution(v, f"sweep.params.{k}")
+        self.seed = int(table.get("seed", 0) if seed is None else seed)
+        self.success_angle = _finite("success_angle", table.get("success_angle", 0.05)
+                                     if success_angle is None else success_angle)
+        self.default_trials = int(table.get("trials", 100))
+        self.default_batch = table.get("batch")
+
+    def __repr__(self) -> str:
+        return (f"Sweep({self.name!r}, initial={self.initial!r}, params={self.params!r}, "
+                f"seed={self.seed})")
+
+    @classmethod
+    def from_scenario(cls, sc: Any) -> Sweep:
+        """The scenario's ``[sweep]`` table as a :class:`Sweep`."""
+        return cls(sc)
+
+    # ------------------------------------------------------------------------------ sampling
+    def sample(self, trials: int) -> tuple[np.ndarray, np.ndarray, dict[str, np.ndarray]]:
+        """Initial states ``X0 (N, n)``, parameter vectors ``PAR (N, p)`` and the sampled columns."""
+        plant = self.plant
+        names = plant.state_names
+        X0 = np.tile(self.x0, (trials, 1))
+        cols: dict[str, np.ndarray] = {}
+        specs: list[tuple[str, str, Distribution]] = [("x0", k, d) for k, d in self.initial.items()]
+        specs += [("p", k, d) for k, d in self.params.items()]
+        # one uniform row per trial, drawn row by row: trial i gets the same numbers whatever the
+        # total number of trials (a sweep of 200 is the first 200 trials of a sweep of 10 000)
+        U = np.random.default_rng(self.seed).random((trials, max(len(specs), 1)))
+        base = plant.params
+        pvals: dict[str, np.ndarray] = {}
+        for j, (what, k, d) in enumerate(specs):
+            if what == "x0":
+                i = names.index(k)
+                X0[:, i] = d.draw(U[:, j], float(self.x0[i]))
+                cols[f"x0_{k}"] = X0[:, i]
+            else:
+                pvals[k] = d.draw(U[:, j], float(getattr(base, k)))
+        cols.update({f"p_{k}": v for k, v in pvals.items()})
+        gen_names = plant.generated.PARAMS
+        if pvals:
+            PAR = np.empty((trials, len(gen_names)))
+            for t in range(trials):
+                try:
+                    vals = base.replace(**{k: float(v[t]) for k, v in pvals.items()}).values()
+                except ParameterError as exc:
+                    raise ParameterError(f"sweep trial {t}: a sampled parameter is invalid: {exc}") from None
+                PAR[t] = [vals[nm] for nm in gen_names]
+        else:
+            PAR = np.tile(plant.param_vector, (trials, 1))
+        return X0, PAR, cols
+
+    # ------------------------------------------------------------------------------ running
+    def run(self, trials: int | None = None, *, executor: Any = None, batch: int | None = None,
+            workers: int | None = None, progress: bool = False,
+            connect_timeout: float = 5.0) -> SweepResult:
+        """Run the trials.
+
+        Parameters
+        ----------
+        trials : int, optional
+            Number of trials (default the scenario's ``sweep.trials``, else 100).
+        executor : None, "local", str or dask.distributed.Client
+            ``None``: in this process on ``workers`` threads (default: every core); ``"local"``:
+            a Dask LocalCluster of ``workers`` processes; ``"tcp://host:port"``: a running Dask
+            scheduler; a ``Client``: that client.  Results are identical in every case.
+        batch : int, optional
+            Trials per task (default: a few tasks per worker).
+        progress : bool
+            Show a progress bar (tqdm) on stderr.
+        connect_timeout : float
+            Seconds to wait for a Dask scheduler.
+        """
+        n_tr = int(self.default_trials if trials is None else trials)
+        if n_tr < 1:
+            raise ParameterError(f"trials must be >= 1, got {n_tr}")
+        nw = int(workers or os.cpu_count() or 1)
+        if nw < 1:
+            raise ParameterError(f"workers must be >= 1, got {nw}")
+        X0, PAR, cols = self.sample(n_tr)
+        pk = pack(self.plant, self.controller, self.run_settings, self.actuator, self.sensors,
+                  self.disturbances)
+        form = self.plant.generated.NAME
+        args = (pk.cfg, pk.smode, pk.spar, pk.dist, pk.ckind, pk.cpar, pk.cst)
+        # compile (or load from the disk cache) here first, so workers find the cache warm
+        run_trials(form, X0[:1], PAR[:1], *args, self.seed)
+        b = int(batch or self.default_batch or max(1, min(2000, math.ceil(n_tr / (4 * nw)))))
+        if b < 1:
+            raise ParameterError(f"batch must be >= 1, got {b}")
+        starts = list(range(0, n_tr, b))
+        bar = _progress_bar(n_tr, progress)
+        out = np.empty((n_tr, L.M_SIZE))
+        connect_s = 0.0
+        t_conn = time.perf_counter()
+        if executor is None:
+            from concurrent.futures import ThreadPoolExecutor, as_completed
+
+            where = f"in-process, {nw} threads"
+            t0 = time.perf_counter()
+            with ThreadPoolExecutor(max_workers=nw) as pool:  # the kernels release the GIL
+                futs = {pool.submit(run_trials, form, X0[s:s + b], PAR[s:s + b], *args, self.seed + s): s
+                        for s in starts}
+                for f in as_completed(futs):
+                    s = futs[f]
+                    res = f.result()
+                    out[s:s + res.shape[0]] = res
+                    bar.update(res.shape[0])
+        else:
+            client, cluster, where = _dask_client(executor, nw, connect_timeout)
+            connect_s = time.perf_counter() - t_conn
+            t0 = time.perf_counter()
+            try:
+                from dask.distributed import as_completed as dask_completed
+
+                futs = {client.submit(run_trials, form, X0[s:s + b], PAR[s:s + b], *args,
+                                      self.seed + s, pure=False): s for s in starts}
+                for f in dask_completed(futs):
+                    s = futs[f]
+                    res = f.result()
+                    out[s:s + res.shape[0]] = res
+                    bar.update(res.shape[0])
+            finally:
+                if client is not executor:
+                    client.close()
+                if cluster is not None:
+                    cluster.close()
+        dt = time.perf_counter() - t0
+        bar.close()
+        return self._result(out, cols, n_tr, dt, connect_s, where, b)
+
+    def _result(self, out: np.ndarray, cols: dict, n_tr: int, dt: float, connect_s: float,
+                where: str, batch: int) -> SweepResult:
+        import pandas as pd
+
+        df = pd.DataFrame([metrics_dict(m) for m in out])
+        for k, v in cols.items():
+            df.insert(0, k, v)
+        df.insert(0, "trial", np.arange(n_tr))
+        sa = self.success_angle
+        ok = df["fell_at"].isna() & df["nonfinite_at"].isna() & (df["final_abs_angle"] < sa)
+        steps = float(np.sum(out[:, L.M_STEPS] + 1))
+        summary = {
+            "trials": n_tr,
+            "success_rate": float(ok.mean()),
+            "success_definition": f"no fall, finite, |angle - ref| < {sa} rad at the end",
+            "fell": int(df["fell_at"].notna().sum()),
+            "percentiles": {
+                m: {f"p{q}": float(np.percentile(df[m], q)) for q in (5, 50, 95)}
+                for m in ("iae", "max_abs_angle", "control_energy", "final_abs_angle")
+            },
+            "trial_steps": steps,
+            "seconds": dt,
+            "connect_seconds": connect_s,
+            "trial_steps_per_second": steps / dt if dt > 0 else math.inf,
+            "workers": where,
+            "batch": batch,
+            "seed": self.seed,
+        }
+        return SweepResult(df, summary, dt)
+
+
+class _NoBar:
+    def update(self, n: int) -> None:
+        """Nothing to show."""
+
+    def close(self) -> None:
+        """Nothing to close."""
+
+
+def _progress_bar(total: int, show: bool) -> Any:
+    if not show:
+        return _NoBar()
+    try:
+        from tqdm import tqdm
+    except ImportError:  # pragma: no cover - tqdm comes with the sim extra
+        return _NoBar()
+    return tqdm(total=total, unit="trial", desc="sweep", leave=False)
+
+
+def _dask_client(executor: Any, workers: int, connect_timeout: float) -> tuple[Any, Any, str]:
+    """``(client, cluster or None, description)`` for a Dask executor."""
+    from ..errors import require
+
+    distributed = require("dask.distributed", what="sweeps on Dask", extra="cluster")
+    if hasattr(executor, "submit"):
+        return executor, None, "dask client"
+    if executor == "local":
+        cluster = distributed.LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                                           dashboard_address=None, silence_logs=40)
+        return distributed.Client(cluster), cluster, f"dask local cluster, {workers} workers"
+    if isinstance(executor, str):
+        try:
+            return distributed.Client(executor, timeout=f"{connect_timeout}s"), None, "dask scheduler"
+        except (OSError, TimeoutError) as exc:
+            raise PendulabError(f"cannot reach the Dask scheduler at {executor} within "
+                                f"{connect_timeout:g} s: {exc}") from None
+    raise ParameterError(f"executor: expected None, 'local', a scheduler address or a dask Client, "
+                         f"got {executor!r}")
+
+
+def sample_trials(sc: Any, trials: int, seed: int) -> tuple[np.ndarray, np.ndarray, dict[str, np.ndarray]]:
+    """Initial states ``X0 (N, n)``, parameter vectors ``PAR (N, p)`` and the sampled columns
+    of a scenario's ``[sweep]`` with sampling seed ``seed``."""
+    return Sweep(sc, seed=seed).sample(trials)
 
 
 def run_trials(form: str, X0, PAR, cfg, smode, spar, dist, ckind, cpar, cst, seed0: int) -> np.ndarray:
-    """Run a batch of trials in this process (the Dask task); returns (batch, M_SIZE) metrics."""
+    """Run a batch of trials in this process (the task); returns (batch, M_SIZE) metrics."""
     from .kernels import kernel_module
 
     k = kernel_module(form)
@@ -84,130 +429,10 @@ def run_trials(form: str, X0, PAR, cfg, smode, spar, dist, ckind, cpar, cst, see
     return out
 
 
-@dataclass
-class SweepResult:
-    """Per-trial metrics and the summary of a sweep."""
-
-    trials: object  # pandas.DataFrame
-    summary: dict
-    seconds: float
-
-
-def _progress(done: int, total: int, t0: float, stream) -> None:
-    frac = done / total
-    bar = "#" * int(30 * frac)
-    el = time.perf_counter() - t0
-    eta = el / frac - el if frac > 0 else math.nan
-    stream.write(f"\rsweep [{bar:<30}] {done}/{total} trials  {el:5.1f} s  eta {eta:5.1f} s")
-    stream.flush()
-
-
-def sweep(
-    sc,
-    *,
-    trials: int | None = None,
-    workers: int = 2,
-    scheduler: str | None = None,
-    batch: int | None = None,
-    progress: bool = True,
-    connect_timeout: float = 5.0,
-    client=None,
-) -> SweepResult:
-    """Run the scenario's ``[sweep]`` on Dask (a local cluster unless ``scheduler`` is given).
-
-    Returns
-    -------
-    SweepResult
-        ``trials`` is a DataFrame (one row per trial: sampled values and metrics), ``summary``
-        has the success rate and percentiles.
-    """
-    import pandas as pd
-
-    try:
-        from dask.distributed import Client, LocalCluster, as_completed
-    except ImportError:
-        raise PendulabError("sweeps need Dask: pip install 'pendulab[cluster]'") from None
-    if sc.controller is None:
-        raise ScenarioError("sweep: the scenario has no controller")
-    n_tr = int(trials or sc.sweep.get("trials", 100))
-    if n_tr < 1:
-        raise ScenarioError(f"sweep.trials must be >= 1, got {n_tr}")
-    seed = int(sc.sweep.get("seed", 0))
-    X0, PAR, cols = sample_trials(sc, n_tr, seed)
-    pk = pack(sc.plant, sc.controller, sc.run, sc.actuator, sc.sensors, sc.disturbances)
-    form = sc.plant.generated.NAME
-    # compile (or load from the disk cache) here first, so workers find the cache warm
-    run_trials(form, X0[:1], PAR[:1], pk.cfg, pk.smode, pk.spar, pk.dist, pk.ckind, pk.cpar,
-               pk.cst, seed)
-    batch = int(batch or sc.sweep.get("batch", max(1, min(2000, math.ceil(n_tr / (4 * workers))))))
-    cluster = None
-    own_client = client is None
-    t_connect = time.perf_counter()
-    try:
-        if client is not None:
-            pass
-        elif scheduler:
-            try:
-                client = Client(scheduler, timeout=f"{connect_timeout}s")
-            except (OSError, TimeoutError) as exc:
-                raise PendulabError(
-                    f"cannot reach the Dask scheduler at {scheduler} within {connect_timeout:g} s: {exc}"
-                ) from None
-        else:
-            cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                                   dashboard_address=None, silence_logs=40)
-            client = Client(cluster)
-        connect_s = time.perf_counter() - t_connect
-        t0 = time.perf_counter()
-        try:
-            futs = {}
-            for start in range(0, n_tr, batch):
-                stop = min(start + batch, n_tr)
-                f = client.submit(run_trials, form, X0[start:stop], PAR[start:stop], pk.cfg,
-                                  pk.smode, pk.spar, pk.dist, pk.ckind, pk.cpar, pk.cst,
-                                  seed + start, pure=False)
-                futs[f] = start
-            out = np.empty((n_tr, L.M_SIZE))
-            done = 0
-            for f in as_completed(futs):
-                start = futs[f]
-                res = f.result()
-                out[start:start + res.shape[0]] = res
-                done += res.shape[0]
-                if progress:
-                    _progress(done, n_tr, t0, sys.stderr)
-            if progress:
-                sys.stderr.write("\n")
-        finally:
-            if own_client:
-                client.close()
-    finally:
-        if cluster is not None:
-            cluster.close()
-    dt = time.perf_counter() - t0
-    rows = [metrics_dict(m) for m in out]
-    df = pd.DataFrame(rows)
-    for k, v in cols.items():
-        df.insert(0, k, v)
-    df.insert(0, "trial", np.arange(n_tr))
-    success_angle = float(sc.sweep.get("success_angle", 0.05))
-    ok = df["fell_at"].isna() & df["nonfinite_at"].isna() & (df["final_abs_angle"] < success_angle)
-    steps = float(np.sum(out[:, L.M_STEPS] + 1))
-    summary = {
-        "trials": n_tr,
-        "success_rate": float(ok.mean()),
-        "success_definition": f"no fall, finite, |angle - ref| < {success_angle} rad at the end",
-        "fell": int(df["fell_at"].notna().sum()),
-        "percentiles": {
-            m: {f"p{q}": float(np.percentile(df[m], q)) for q in (5, 50, 95)}
-            for m in ("iae", "max_abs_angle", "control_energy", "final_abs_angle")
-        },
-        "trial_steps": steps,
-        "seconds": dt,
-        "connect_seconds": connect_s,
-        "trial_steps_per_second": steps / dt,
-        "workers": workers if not scheduler else "external",
-        "batch": batch,
-        "seed": seed,
-    }
-    return SweepResult(df, summary, dt)
+def sweep(sc: Any, *, trials: int | None = None, workers: int | None = None,
+          scheduler: str | None = None, batch: int | None = None, progress: bool = True,
+          connect_timeout: float = 5.0, client: Any = None) -> SweepResult:
+    """Run a scenario's ``[sweep]`` (see :class:`Sweep`): in this process unless ``scheduler``
+    (``"local"`` or an address) or a Dask ``client`` is given."""
+    return Sweep(sc).run(trials, executor=client if client is not None else scheduler, batch=batch,
+                         workers=workers, progress=progress, connect_timeout=connect_timeout)

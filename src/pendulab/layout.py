@@ -1,7 +1,14 @@
-"""Index layout of the packed configuration arrays shared by Python and the compiled kernels.
+"""Index layout of every packed array shared by Python, the compiled kernels and the C emitter.
 
 The compiled engine takes a handful of flat ``float64`` / ``int64`` arrays instead of objects;
-this module names every slot once.  Numba reads these module-level integers as constants.
+this module names every slot once, and every reader -- the controller objects
+(:mod:`pendulab.controllers`), the filters (:mod:`pendulab.estimation`), the simulator
+(:mod:`pendulab.sim`), the live loop and the code generator (:mod:`pendulab.codegen`) -- imports
+these names instead of writing offsets.  Numba reads these module-level integers as constants.
+
+Variable-length blocks (gains of an n-state feedback, RST polynomials) come after the fixed
+slots of their block; their start is a named offset (``SF_K``) and their length is stored in
+the block itself (``SF_N``).
 """
 
 # --- cfg: float64 vector of run settings -------------------------------------------------
@@ -41,6 +48,7 @@ U_SIGN_ERR = 32  # unused slot kept for layout stability
 CFG_SIZE = 40
 
 # --- sensors: int64 per state mode + float64 per state parameters --------------------------
+# (the filters' own memory layouts are below: CF_*, LP_*, FD_*)
 SENS_IDEAL = 0
 SENS_ENCODER = 1  # quantized position + noise
 SENS_FD = 2  # velocity by finite difference of another (measured) state + first-order filter
@@ -62,6 +70,20 @@ D_RANDOM = 3
 D_KICK = 4  # state jump of `amplitude` on state `target` at t0
 DIST_COLS = 6
 
+# --- filter memories (one row of the simulator's per-state sensor memory, SST_SIZE wide) ----
+SST_SIZE = 4
+# complementary filter (estimation.ComplementaryFilter, the IMU sensor)
+CF_X = 0  # estimate, rad
+CF_STARTED = 3  # 0 until the first sample
+# first-order low-pass / exponential smoother (estimation.ExponentialSmoother)
+LP_Y = 1  # output
+LP_STARTED = 3
+# finite-difference velocity + low-pass (estimation.FirstOrderVelocityFilter, the FD sensor)
+FD_PREV = 0  # position at the last difference
+FD_V = 1  # filtered velocity (same slot as LP_Y: the low-pass is the FD's second stage)
+FD_COUNT = 2  # samples since the last difference
+FD_STARTED = 3
+
 # --- controller kinds --------------------------------------------------------------------
 C_NONE = 0
 C_STATE_FEEDBACK = 1
@@ -69,6 +91,74 @@ C_PID = 2
 C_RST = 3
 C_LTI = 4
 C_SUPERVISOR = 5
+
+# --- controller parameter blocks (cpar) and memories (cst) ----------------------------------
+# state feedback: [n, Ki, int_idx, int_ref, wrap_idx, K[0..n-1], x_ref[0..n-1]]
+SF_N = 0
+SF_KI = 1  # integral gain (0: none)
+SF_INT_IDX = 2  # state whose error is integrated
+SF_INT_REF = 3  # its reference
+SF_WRAP = 4  # state whose error is wrapped to [-pi, pi) (-1: none)
+SF_K = 5  # K[i] at SF_K + i
+# x_ref[i] at SF_K + n + i
+SFS_Z = 0  # memory: the integral
+
+
+def sf_size(n: int) -> int:
+    """Length of a state-feedback block for n states."""
+    return SF_K + 2 * n
+
+
+# PID on one measured state
+PID_KP = 0
+PID_KI = 1
+PID_KD = 2
+PID_TF = 3  # derivative filter time constant, s
+PID_IDX = 4  # measured state
+PID_SETPOINT = 5
+PID_UMIN = 6
+PID_UMAX = 7
+PID_WRAP = 8  # 1: wrap the error to [-pi, pi)
+PID_SIZE = 9
+PIDS_I = 0  # memory: integral term
+PIDS_D = 1  # filtered derivative term
+PIDS_EPREV = 2  # previous error
+PIDS_STARTED = 3
+PIDS_SIZE = 4
+
+# RST: [nr, ns, nt, idx, setpoint, wrap, R[0..nr-1], S[0..ns-1], T[0..nt-1]]
+RST_NR = 0
+RST_NS = 1
+RST_NT = 2
+RST_IDX = 3
+RST_SETPOINT = 4
+RST_WRAP = 5
+RST_COEF = 6  # R starts here, then S, then T
+# memory: y(k..k-nr+1) at [0, nr), u(k-1..k-ns+1) at [nr, nr+ns-1), r(k..k-nt+1) at [nr+ns, ...)
+
+# LTI: [nc, n, wrap_idx, Ac (nc x nc, row-major), Bc (nc x n), Cc (nc), Dc (n), x_ref (n)]
+LTI_NC = 0
+LTI_N = 1
+LTI_WRAP = 2
+LTI_AC = 3
+# memory: xc[0..nc-1]
+
+# swing-up supervisor: fixed head, then a state-feedback block at SUP_SF
+SUP_THETA = 0  # pendulum angle state
+SUP_THETADOT = 1
+SUP_ON = 2  # switch to the stabilizer when |wrap(theta)| < on
+SUP_OFF = 3  # back to swing-up when |wrap(theta)| > off
+SUP_LAW = 4  # 0: sigma-n (001 eq. 24), 1: energy (Astrom-Furuta)
+SUP_K = 5
+SUP_NPOW = 6
+SUP_J = 7
+SUP_MGL = 8
+SUP_UMAX = 9  # swing-up command limit (0: none)
+SUP_BSIGN = 10
+SUP_USE_COS = 11
+SUP_SF = 13  # the stabilizer's state-feedback block starts here
+SUPS_MODE = 0  # memory: MODE_STABILIZE / MODE_SWINGUP
+SUPS_SF = 1  # the stabilizer's memory starts here
 
 # --- modes logged -------------------------------------------------------------------------
 MODE_STABILIZE = 0

@@ -1,0 +1,87 @@
+"""Compiled kernels that still run without numba, and the one-line hint when numba is needed.
+
+Every sample-by-sample step of pendulab -- controllers (:mod:`pendulab.controllers._kernels`),
+filters (:mod:`pendulab.estimation._kernels`), the simulator's sensors and actuator
+(:mod:`pendulab.sim._engine`) -- is one plain Python function decorated with :func:`kernel`.
+With numba installed (the ``sim`` extra) the decorator compiles it (``njit``, cached on disk), so
+the simulator's per-plant kernels can call it; without numba the function stays plain Python and
+the objects that call it (a controller's ``step``, a filter's ``update``) still work.  Either way
+there is exactly one definition.
+
+Importing a module that uses :func:`kernel` imports numba (about 0.5 s), so the objects import
+their kernel module lazily, on the first step.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from typing import Any, TypeVar
+
+from .errors import MissingExtraError
+
+__all__ = ["kernel", "have_numba", "require_numba", "wrap", "sgn"]
+
+F = TypeVar("F", bound=Callable[..., Any])
+
+_njit: Any
+try:  # pragma: no cover - exercised by both kinds of environment
+    from numba import njit as _njit
+
+    _HAVE_NUMBA = True
+except ImportError:  # pragma: no cover
+    _njit = None
+    _HAVE_NUMBA = False
+
+
+def have_numba() -> bool:
+    """True when numba is importable (the ``sim`` extra is installed)."""
+    return _HAVE_NUMBA
+
+
+def require_numba(what: str) -> None:
+    """Raise :class:`~pendulab.errors.MissingExtraError` with the install hint if numba is absent."""
+    if not _HAVE_NUMBA:
+        raise MissingExtraError(what, "numba", "sim")
+
+
+def kernel(*, inline: bool = False, nogil: bool = False) -> Callable[[F], F]:
+    """Compile with ``numba.njit(cache=True, error_model="numpy")`` when numba is installed.
+
+    Parameters
+    ----------
+    inline : bool
+        Inline into compiled callers (small per-sample steps).
+    nogil : bool
+        Release the GIL while it runs (whole-run kernels).
+    """
+
+    def deco(fn: F) -> F:
+        if _njit is None:  # pragma: no cover
+            return fn
+        opts: dict[str, Any] = {"cache": True, "error_model": "numpy"}
+        if inline:
+            opts["inline"] = "always"
+        if nogil:
+            opts["nogil"] = True
+        return _njit(**opts)(fn)  # type: ignore[no-any-return]
+
+    return deco
+
+
+@kernel(inline=True)
+def wrap(a: float) -> float:
+    """Angle wrapped to [-pi, pi) (001 eq. 23: the pendulum is caught from either side)."""
+    if -math.pi <= a < math.pi:  # the common case, without the floating-point modulo
+        return a
+    return (a + math.pi) % (2.0 * math.pi) - math.pi
+
+
+@kernel(inline=True)
+def sgn(v: float) -> float:
+    """sign(v) with sgn(0) = 0."""
+    if v > 0.0:
+        return 1.0
+    if v < 0.0:
+        return -1.0
+    return 0.0
