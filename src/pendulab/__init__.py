@@ -74,6 +74,9 @@ _EXPORTS: dict[str, tuple[str, str]] = {
     "AngleBiasKalman": ("pendulab.estimation", "AngleBiasKalman"),
     "FirstOrderVelocityFilter": ("pendulab.estimation", "FirstOrderVelocityFilter"),
     "ExponentialSmoother": ("pendulab.estimation", "ExponentialSmoother"),
+    # identification
+    "SecondOrderIdentifier": ("pendulab.identify.second_order", "SecondOrderIdentifier"),
+    "DCMotorIdentifier": ("pendulab.identify.motor", "DCMotorIdentifier"),
     # code generation
     "generate_code": ("pendulab.codegen", "generate_loop"),
 }

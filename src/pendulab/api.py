@@ -115,22 +115,26 @@ def place(sys: Any, poles: Any):
 
 
 def _siso(sys: Any, output: str | int | None):
-    from .analysis._lti import siso_model
+    """The minimal transfer function of the channel ``input -> output`` (states the channel does
+    not see, such as a wheel angle under a tilt PID, drop out: check them with ``simulate``)."""
+    from .analysis._lti import channel_index
+    from .lti import minimal_tf
 
     ss = _ss(sys)
     if output is None and len(ss.output_labels) > 1:
         raise ParameterError(f"output: the model has outputs {list(ss.output_labels)}; name the one "
                              "the PID measures, e.g. output='theta'")
-    m = siso_model(sys, input=0 if len(ss.input_labels) == 1 else None, output=output)
-    name = output if output is not None else ss.output_labels[0]
-    return m.to_control(), name
+    if len(ss.input_labels) != 1:
+        raise ParameterError(f"the model has inputs {list(ss.input_labels)}; a PID/RST drives one")
+    o = channel_index(ss, output, "output")
+    return minimal_tf(ss, input=0, output=o), ss.output_labels[o]
 
 
 def pidtune(sys: Any, *, output: str | int | None = None, type: Literal["PI", "PD", "PID"] = "PID",
             phase_margin: float = 60.0, crossover: float | None = None):
     """PID/PI/PD tuned by loop shaping at a target phase margin (MATLAB ``pidtune``-like) on the
-    channel ``input -> output`` of ``sys``.  Returns a :class:`~pendulab.design.PIDDesign`
-    (``.gains``, ``.stepinfo``, ``.controller(dt)``)."""
+    minimal transfer function of the channel ``input -> output`` of ``sys``.  Returns a
+    :class:`~pendulab.design.PIDDesign` (``.gains``, ``.stepinfo``, ``.controller(dt)``)."""
     import dataclasses
 
     from .design.pid import pid_tune
@@ -155,10 +159,12 @@ def pid_analytic(sys: Any, *, overshoot: float, settling: float, output: str | i
 
 
 def rst(sys: Any, *, dt: float, overshoot: float, settling: float, output: str | int | None = None,
-        aux_poles: Any = (), integrator: bool = False, band: float = 0.02):
+        aux_poles: Any = (), integrator: bool = False, band: float = 0.02,
+        reference: Literal["tracking", "regulation"] = "tracking"):
     """Digital RST pole placement (003's method) for the channel ``input -> output`` of a
     continuous ``sys``, sampled with ZOH at ``dt``, with the dominant poles of an overshoot (%) /
-    settling-time (s) spec."""
+    settling-time (s) spec; ``reference="regulation"`` holds the output at its set point with zero
+    input at rest (see :func:`pendulab.design.rst.rst_place`)."""
     from .analysis.margins import loop_polynomials
     from .analysis.specs import spec_from_overshoot_settling
     from .design.rst import rst_from_continuous
@@ -169,4 +175,4 @@ def rst(sys: Any, *, dt: float, overshoot: float, settling: float, output: str |
     num, den = loop_polynomials(g)
     spec = spec_from_overshoot_settling(overshoot=overshoot, settling=settling, band=band)
     return rst_from_continuous(num, den, dt=dt, zeta=spec.zeta, wn=spec.wn, aux_poles=list(aux_poles),
-                               integrator=integrator)
+                               integrator=integrator, reference=reference)

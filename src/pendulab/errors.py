@@ -17,6 +17,8 @@ __all__ = [
     "ScenarioError",
     "MissingExtraError",
     "OutputExistsError",
+    "DataError",
+    "DataWarning",
     "require",
 ]
 
@@ -53,6 +55,14 @@ class DesignError(PendulabError, ValueError):
 
 class ScenarioError(PendulabError, ValueError):
     """A scenario file is invalid; the message names the key."""
+
+
+class DataError(ParameterError):
+    """Measured data that cannot be used as given (missing column, bad time stamps, ...)."""
+
+
+class DataWarning(UserWarning):
+    """Measured data that was used, but has a problem worth knowing about."""
 
 
 class OutputExistsError(PendulabError, FileExistsError):

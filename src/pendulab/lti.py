@@ -18,6 +18,8 @@ __all__ = [
     "observable_rank",
     "minimal_realization",
     "minimal_tf",
+    "minimal_coeffs",
+    "coeff_summary",
     "siso_coeffs",
     "clean_poly",
     "TFSummary",
@@ -125,20 +127,22 @@ def minimal_tf(sys, *, input: int = 0, output: int = 0, name: str | None = None)
     """
     import control
 
-    A, B, C, D = (np.asarray(M, dtype=float) for M in (sys.A, sys.B, sys.C, sys.D))
-    b = B[:, [input]]
-    c = C[[output], :]
-    d = D[[output]][:, [input]]
-    Am, Bm, Cm, Dm = minimal_realization(A, b, c, d)
-    n = Am.shape[0]
+    num, den = minimal_coeffs(sys.A, sys.B, sys.C, sys.D, input=input, output=output)
     dt = sys.dt if getattr(sys, "dt", 0) else 0
     labels = dict(
         inputs=[sys.input_labels[input]], outputs=[sys.output_labels[output]], name=name
     )
-    if n == 0:
-        return control.tf([float(Dm[0, 0])], [1.0], dt, **labels)
-    num, den = siso_coeffs(Am, Bm, Cm, Dm)
     return control.tf(num, den, dt, **labels)
+
+
+def minimal_coeffs(A, B, C, D, *, input: int = 0, output: int = 0) -> tuple[np.ndarray, np.ndarray]:
+    """Numerator and denominator (descending powers) of one channel after minimal realization
+    (numpy only: what :func:`minimal_tf` wraps in a ``control.TransferFunction``)."""
+    A, B, C, D = (np.atleast_2d(np.asarray(M, dtype=float)) for M in (A, B, C, D))
+    Am, Bm, Cm, Dm = minimal_realization(A, B[:, [input]], C[[output], :], D[[output]][:, [input]])
+    if Am.shape[0] == 0:
+        return np.array([float(Dm[0, 0])]), np.array([1.0])
+    return siso_coeffs(Am, Bm, Cm, Dm)
 
 
 def siso_coeffs(A, B, C, D) -> tuple[np.ndarray, np.ndarray]:
@@ -173,8 +177,13 @@ def tf_summary(tf) -> TFSummary:
 
     The DC gain is ``inf`` (signed) when the plant has a pole at ``s = 0`` that is not cancelled.
     """
-    num = np.atleast_1d(np.squeeze(tf.num[0][0])).astype(float)
-    den = np.atleast_1d(np.squeeze(tf.den[0][0])).astype(float)
+    return coeff_summary(np.squeeze(tf.num[0][0]), np.squeeze(tf.den[0][0]))
+
+
+def coeff_summary(num, den) -> TFSummary:
+    """:func:`tf_summary` of numerator/denominator coefficients (descending powers)."""
+    num = np.atleast_1d(np.asarray(num, dtype=float))
+    den = np.atleast_1d(np.asarray(den, dtype=float))
     lead = den[0]
     num, den = num / lead, den / lead
     zeros = list(np.roots(num)) if len(num) > 1 else []

@@ -29,17 +29,20 @@ def register(sub) -> None:
 
 
 def linear_report(plant, *, at: str | None, input: str | None) -> dict:
-    """Everything ``linearize`` prints, as plain data (library call behind the command)."""
+    """Everything ``linearize`` prints, as plain data (library calls behind the command).
+
+    numpy only: python-control (about a second to import) is not needed for these numbers.
+    """
     import numpy as np
 
-    from ..lti import controllable_rank, observable_rank, tf_summary
+    from ..lti import coeff_summary, controllable_rank, minimal_coeffs, observable_rank
     from ._common import complex_pairs
 
     plant = plant.with_input(input)
-    sys = plant.linearize(at)
+    A, B, C, D = plant.linear_matrices(at)
     tfs = {}
-    for out, tf in plant.transfer_functions(at).items():
-        s = tf_summary(tf)
+    for i, out in enumerate(plant.output_names):
+        s = coeff_summary(*minimal_coeffs(A, B, C, D, input=0, output=i))
         tfs[out] = {
             "num": s.num,
             "den": s.den,
@@ -47,8 +50,8 @@ def linear_report(plant, *, at: str | None, input: str | None) -> dict:
             "poles": complex_pairs(s.poles),
             "dc_gain": s.dc_gain,
         }
-    n = sys.nstates
-    poles = np.linalg.eigvals(sys.A)
+    n = A.shape[0]
+    poles = np.linalg.eigvals(A)
     poles = poles[np.lexsort((poles.imag, poles.real))]
     return {
         "plant": plant.kind,
@@ -58,17 +61,17 @@ def linear_report(plant, *, at: str | None, input: str | None) -> dict:
         "states": list(plant.state_names),
         "inputs": list(plant.input_names),
         "outputs": list(plant.output_names),
-        "A": (sys.A + 0.0).tolist(),
-        "B": (sys.B + 0.0).tolist(),
-        "C": sys.C.tolist(),
-        "D": sys.D.tolist(),
+        "A": (A + 0.0).tolist(),
+        "B": (B + 0.0).tolist(),
+        "C": C.tolist(),
+        "D": D.tolist(),
         "poles": complex_pairs(poles),
         "stable": bool(np.all(poles.real < 0)),
         "tf": tfs,
-        "controllable": controllable_rank(sys.A, sys.B) == n,
-        "observable": observable_rank(sys.A, sys.C) == n,
-        "controllable_rank": controllable_rank(sys.A, sys.B),
-        "observable_rank": observable_rank(sys.A, sys.C),
+        "controllable": controllable_rank(A, B) == n,
+        "observable": observable_rank(A, C) == n,
+        "controllable_rank": controllable_rank(A, B),
+        "observable_rank": observable_rank(A, C),
     }
 
 

@@ -24,11 +24,11 @@ from __future__ import annotations
 import cmath
 import math
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 
-from ..errors import DesignError, DimensionError, ParameterError
+from ..errors import DesignError, DimensionError, ParameterError, unknown
 
 __all__ = [
     "RSTDesign",
@@ -231,6 +231,7 @@ def rst_place(
     aux_poles: Any = (),
     integrator: bool = False,
     dt: float | None = None,
+    reference: Literal["tracking", "regulation"] = "tracking",
 ) -> RSTDesign:
     """RST pole placement from ``A``, ``B`` (q⁻¹ coefficient lists) and desired ``P``.
 
@@ -248,6 +249,11 @@ def rst_place(
         Put ``1 - q^{-1}`` in S (zero steady-state error to steps and constant disturbances).
     dt : float, optional
         Sampling period, s (kept for the closed-loop model).
+    reference : {"tracking", "regulation"}
+        ``tracking``: ``T = P(1)/B(1)``, unit static gain from ``r`` to ``y`` (needs
+        ``B(1) != 0``).  ``regulation``: ``T = R(1)``, so ``S u = -R (y - r)`` in steady state:
+        the loop holds ``y`` at ``r`` with zero input at rest -- a crane's rod hanging at pi,
+        whose angle has zero static gain from the carriage force.
 
     Raises
     ------
@@ -274,11 +280,17 @@ def rst_place(
     Aeff = np.convolve(A, [1.0, -1.0]) if integrator else A
     S1, R = solve_diophantine(Aeff, B, P)
     S = np.convolve(S1, [1.0, -1.0]) if integrator else S1
-    B1 = float(np.sum(B))
-    if abs(B1) < 1e-14 * max(1.0, float(np.sum(np.abs(B)))):
-        raise DesignError("B(1) = 0: the plant has zero static gain, no T gives tracking")
     cl = closed_loop_polynomial(A, B, R, S)
-    T = float(np.sum(cl)) / B1
+    if reference == "regulation":
+        T = float(np.sum(R))
+    elif reference == "tracking":
+        B1 = float(np.sum(B))
+        if abs(B1) < 1e-14 * max(1.0, float(np.sum(np.abs(B)))):
+            raise DesignError("B(1) = 0: the plant has zero static gain, no T gives tracking "
+                              "(reference='regulation' holds the output at its set point instead)")
+        T = float(np.sum(cl)) / B1
+    else:
+        raise unknown("RST reference", str(reference), ("tracking", "regulation"))
     poles = polynomial_roots(cl)
     stable = bool(np.all(np.abs(poles) < 1.0 - 1e-12))
     return RSTDesign(R=R, S=S, T=T, A=A, B=B, P=P, closed_loop_poles=poles, stable=stable, dt=dt)
@@ -307,8 +319,10 @@ def rst_from_continuous(
     wn: float,
     aux_poles: Any = (),
     integrator: bool = False,
+    reference: Literal["tracking", "regulation"] = "tracking",
 ) -> RSTDesign:
-    """ZOH-discretize ``num/den`` (descending powers of s), map ζ, ωn to ``P`` and place.
+    """ZOH-discretize ``num/den`` (descending powers of s), map ζ, ωn to ``P`` and place
+    (``reference`` as :func:`rst_place`).
 
     The ZOH model :math:`B(z)/A(z)` is rewritten in :math:`q^{-1}`: with
     :math:`\\deg A = n`, ``A = [1, a1..an]`` and ``B`` aligned as ``[0, b1, ..., bn]`` (a
@@ -331,4 +345,4 @@ def rst_from_continuous(
         raise DesignError("the plant has direct feedthrough; RST here needs a strictly proper plant")
     B[0] = 0.0
     P = desired_polynomial(zeta=zeta, wn=wn, dt=dt)
-    return rst_place(A, B, P, aux_poles=aux_poles, integrator=integrator, dt=dt)
+    return rst_place(A, B, P, aux_poles=aux_poles, integrator=integrator, dt=dt, reference=reference)

@@ -26,7 +26,7 @@ from typing import Literal
 import numpy as np
 
 from .. import layout as L
-from ..identify._data import as_1d
+from .._arrays import as_1d
 from ._common import check_dt, check_positive, same_length
 
 __all__ = ["ComplementaryFilter", "alpha_from_time_constant"]

@@ -10,7 +10,8 @@ import warnings
 
 import numpy as np
 
-from ..identify._data import DataError, DataWarning, as_1d
+from .._arrays import as_1d
+from ..errors import DataError, DataWarning
 from ._common import check_dt
 
 __all__ = ["inclination_two_axis", "inclination_three_axis", "GyroIntegrator", "BiasCalibrator"]

@@ -28,8 +28,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .._arrays import as_1d
 from ..errors import DimensionError, ParameterError
-from ..identify._data import as_1d
 from ._common import check_dt, check_positive
 
 __all__ = [

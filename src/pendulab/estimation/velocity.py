@@ -18,8 +18,8 @@ from __future__ import annotations
 import numpy as np
 
 from .. import layout as L
+from .._arrays import as_1d
 from ..errors import ParameterError
-from ..identify._data import as_1d
 from ._common import check_dt, check_positive
 
 __all__ = ["FirstOrderVelocityFilter", "ExponentialSmoother"]

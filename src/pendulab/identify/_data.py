@@ -17,7 +17,8 @@ from typing import Literal
 
 import numpy as np
 
-from ..errors import ParameterError, unknown
+from .._arrays import as_1d
+from ..errors import DataError, DataWarning, ParameterError, unknown
 
 __all__ = [
     "DataError",
@@ -32,14 +33,6 @@ __all__ = [
     "nrmse",
     "fit_percent",
 ]
-
-
-class DataError(ParameterError):
-    """Measured data that cannot be used as given (missing column, bad time stamps, ...)."""
-
-
-class DataWarning(UserWarning):
-    """Measured data that was used, but has a problem worth knowing about."""
 
 
 @dataclass(frozen=True)
@@ -126,19 +119,6 @@ def parse_column_map(items: Sequence[str]) -> dict[str, str]:
             raise ParameterError(f"--column expects NAME=COLUMN, got {item!r}")
         out[key.strip()] = value.strip()
     return out
-
-
-def as_1d(x, name: str) -> np.ndarray:
-    """A finite float 1-D array, or a :class:`DataError` naming *name*."""
-    a = np.asarray(x, dtype=float)
-    if a.ndim == 0:
-        a = a.reshape(1)
-    if a.ndim != 1:
-        raise DataError(f"{name} must be one-dimensional, got shape {a.shape}")
-    if not np.all(np.isfinite(a)):
-        k = int(np.flatnonzero(~np.isfinite(a))[0])
-        raise DataError(f"{name} has a non-finite value at sample {k}")
-    return a
 
 
 def check_min_samples(n: int, minimum: int, what: str) -> None:
