@@ -157,7 +157,7 @@ def apply_overrides(data: dict, overrides: list[str] | dict[str, Any] | None) ->
         for item in overrides:
             key, sep, raw = item.partition("=")
             if not sep or not key.strip():
-                raise ScenarioError(f"--set expects KEY=VALUE, got {item!r}")
+                raise ScenarioError(f"override {item!r}: expected KEY=VALUE")
             try:
                 val = tomllib.loads(f"v = {raw}")["v"]
             except tomllib.TOMLDecodeError:
@@ -172,7 +172,7 @@ def apply_overrides(data: dict, overrides: list[str] | dict[str, Any] | None) ->
         for p in parts[:-1]:
             node = node.setdefault(p, {})
             if not isinstance(node, dict):
-                raise ScenarioError(f"--set {key}: {p} is not a table")
+                raise ScenarioError(f"override {key}: {p} is not a table")
         node[parts[-1]] = val
     return data
 
