@@ -1,12 +1,21 @@
 #!/bin/sh
-# System binaries the live tests drive as real peers (Debian/Ubuntu): mbpoll (a Modbus master)
-# and chromium (driven headless by the playwright Python package; never `playwright install`).
-# Idempotent: does nothing when both are present.  Run as root (or via sudo).
+# System binaries the live tests drive as real peers (Debian/Ubuntu):
+#   mbpoll    a Modbus master (TCP and RTU)
+#   chromium  driven headless by the playwright Python package (never `playwright install`)
+#   socat     pseudo-terminal pairs for the RTU and hardware-in-the-loop tests
+#   nodejs, npm  Node's modbus-serial (npm, installed by the tests into a cache dir) as the
+#             independent non-Python Modbus client
+#   gcc       compiles the generated firmware (virtual MCU of the HIL test)
+# Idempotent: does nothing when all are present.  Run as root (or via sudo).
 set -eu
 
 missing=""
 command -v mbpoll >/dev/null 2>&1 || missing="$missing mbpoll"
 command -v chromium >/dev/null 2>&1 || missing="$missing chromium"
+command -v socat >/dev/null 2>&1 || missing="$missing socat"
+command -v node >/dev/null 2>&1 || missing="$missing nodejs"
+command -v npm >/dev/null 2>&1 || missing="$missing npm"
+command -v gcc >/dev/null 2>&1 || missing="$missing gcc"
 [ -z "$missing" ] && exit 0
 
 if ! command -v apt-get >/dev/null 2>&1; then

@@ -27,6 +27,7 @@ COMMANDS: tuple[tuple[str, str], ...] = (
     ("history", "history"),
     ("bridge", "bridge"),
     ("codegen", "codegen"),
+    ("hil", "hil"),
     ("report", "report"),
     ("demo", "demo"),
 )

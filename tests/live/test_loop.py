@@ -100,6 +100,7 @@ def test_read_only_refuses_everything(clock):
 
 def test_watchdog_trips_to_actuator_off_and_start_recovers(clock):
     lp = LiveLoop(scenario_001(), clock=clock, watchdog_timeout=0.5)
+    lp.arm()
     lp.write({"remote": 1})
     for _ in range(10):  # heartbeats every 0.1 s keep it alive
         clock.t += 0.1
@@ -180,3 +181,104 @@ def test_pid_gains_are_editable_without_a_state_feedback_check(clock):
     lp.write({"Kp": -80.5, "setpoint": 0.01})
     c = lp.stepper.controller
     assert isinstance(c, PID) and c.Kp == -80.5 and c.setpoint == 0.01 and c.Kd == -5.0
+
+
+def test_watchdog_is_armed_only_when_the_server_listens(clock):
+    """Start-up time (kernel load, binding) does not count against the heartbeat timeout."""
+    lp = LiveLoop(scenario_001(), clock=clock, watchdog_timeout=0.5, remote=True)
+    clock.t += 5.0            # a slow start before listening
+    lp.tick()
+    assert not lp.tripped
+    lp.arm()                  # now listening
+    clock.t += 0.4
+    lp.tick()
+    assert not lp.tripped
+    clock.t += 0.2
+    lp.tick()
+    assert lp.tripped
+
+
+def test_counter_heartbeat_needs_a_changing_value(clock):
+    lp = LiveLoop(scenario_001(), clock=clock, watchdog_timeout=0.5, remote=True, heartbeat_mode="counter")
+    lp.arm()
+    for i in range(5):        # a live master counts
+        clock.t += 0.3
+        lp.write({"heartbeat": i + 1})
+        lp.tick()
+    assert not lp.tripped
+    for _ in range(3):        # a frozen master repeats its last value: not a heartbeat
+        clock.t += 0.3
+        lp.write({"heartbeat": 5})
+        lp.tick()
+    assert lp.tripped
+    any_mode = LiveLoop(scenario_001(), clock=clock, watchdog_timeout=0.5, remote=True)
+    any_mode.arm()
+    for _ in range(5):
+        clock.t += 0.3
+        any_mode.write({"heartbeat": 5})
+        any_mode.tick()
+    assert not any_mode.tripped
+    with pytest.raises(Exception, match="heartbeat_mode"):
+        LiveLoop(scenario_001(), heartbeat_mode="sometimes")
+
+
+def test_audit_trail_records_writes_and_refusals(clock):
+    lp = LiveLoop(scenario_001(), clock=clock)
+    seen = []
+    lp.subscribe_audit(seen.append)
+    lp.write({"K0": -15000.5, "K1": -3000.25, "K2": -30.0}, source="modbus", peer="127.0.0.1:4000")
+    with pytest.raises(WriteRefused):
+        lp.write({"K0": 1000.0}, source="http", peer="127.0.0.1:4001")
+    with pytest.raises(WriteRefused):
+        lp.write({"swing_gain": ""}, source="http", peer="127.0.0.1:4001")
+    lp.command("push", source="http", peer="127.0.0.1:4001")
+    k0 = [e for e in seen if e["field"] == "K0"]
+    assert k0[0]["old"] == K001[0] and k0[0]["new"] == -15000.5 and k0[0]["ok"]
+    assert k0[0]["peer"] == "127.0.0.1:4000" and k0[0]["source"] == "modbus"
+    assert k0[1]["old"] == -15000.5 and k0[1]["new"] == 1000.0 and not k0[1]["ok"]
+    assert "unstable" in k0[1]["reason"]
+    blank = [e for e in seen if e["field"] == "swing_gain"][0]
+    assert not blank["ok"] and "expected a number" in blank["reason"]
+    assert seen[-1]["field"] == "command" and seen[-1]["new"] == "push"
+    assert list(lp.events) == seen and [e["seq"] for e in seen] == list(range(1, len(seen) + 1))
+
+
+def test_001_map_gains_are_signed_integers_the_loop_uses(clock):
+    lp = LiveLoop(scenario_001(), clock=clock, register_map="001")
+    m = lp.regmap
+    assert [m.by_name[f"K{i}"].address for i in range(3)] == [200, 201, 202]
+    regs = m.encode(lp.register_values(), 200, 3)
+    assert regs == [(-21402) & 0xFFFF, (-4201) & 0xFFFF, (-41) & 0xFFFF]  # nearest integers
+    changes = m.decode_write(200, [(-15000) & 0xFFFF, (-3000) & 0xFFFF, (-30) & 0xFFFF])
+    assert changes == {"K0": -15000, "K1": -3000, "K2": -30}
+    lp.write(changes)
+    assert list(lp.stepper.controller.stabilizer.K) == [-15000.0, -3000.0, -30.0]
+    clock.t += 0.02
+    lp.tick()
+    v = lp.register_values()
+    ang = m.encode(v, 300, 1)[0]
+    ang = ang - 0x10000 if ang >= 0x8000 else ang
+    import math
+
+    assert ang == math.trunc(math.degrees(lp.snapshot()["x"]["theta"]))  # truncated, as 001's int
+    assert m.encode(v, 0, 1) == [101]
+
+
+def test_default_scenario_does_not_chatter():
+    """The built-in scenario swings up and holds the pendulum without chattering at the voltage
+    limit: over the last 5 s of a 20 s run, mean |du| per sample / u_max < 1e-3 and no sample
+    saturated (001's own gains: 1.99 and 71 %; see pendulab.live.server.DEFAULT_SCENARIO)."""
+    from pendulab.live.server import default_scenario
+
+    sc = default_scenario()
+    st = sc.stepper()
+    ch = st.advance(20000)
+    n = 5000
+    u = ch["u"][-n:]
+    umax = st.actuator.u_max
+    du = float(np.abs(np.diff(u)).mean() / umax)
+    sat = float(np.mean(np.abs(u) >= umax * (1 - 1e-9)))
+    theta = np.angle(np.exp(1j * ch["x"][-n:, 0]))
+    print(f"CHATTER mean|du|/u_max = {du:.3g}, saturated fraction = {sat:.3g}")
+    assert np.all(ch["mode"][-n:] == 0) and np.max(np.abs(theta)) < 0.01
+    assert du < 1e-3 and sat == 0.0

@@ -4,6 +4,12 @@ Schema (one database may hold several runs)::
 
     runs(id INTEGER PRIMARY KEY, started REAL, source TEXT, name TEXT, columns TEXT, meta TEXT)
     samples(run INTEGER, t REAL, wall REAL, <one REAL column per signal>)
+    audit(run INTEGER, wall REAL, t REAL, source TEXT, peer TEXT, field TEXT, old TEXT,
+          new TEXT, ok INTEGER, reason TEXT)
+
+``audit`` is the trail of operator writes and refusals (Modbus and dashboard): Unix time,
+simulated time, where it came from (``modbus``, ``modbus-rtu``, ``http``), the peer address,
+the field or register, the old and new values (JSON text) and, for a refusal, why.
 
 ``columns`` is the JSON list of the run's signal names (e.g. ``theta, theta_dot, phi_dot, u_cmd,
 u, mode``); signals a later run adds become new nullable columns.  ``wall`` is the Unix time at
@@ -32,7 +38,7 @@ import numpy as np
 
 from ..errors import ParameterError, PendulabError
 
-__all__ = ["Historian", "HistoryError", "read_history", "history_summary", "export_history"]
+__all__ = ["Historian", "HistoryError", "read_history", "read_audit", "history_summary", "export_history"]
 
 _IDENT = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
 
@@ -79,6 +85,7 @@ class Historian:
         self._q: queue.SimpleQueue = queue.SimpleQueue()
         self.rows_queued = 0
         self.rows_written = 0
+        self.events_written = 0
         self.commits = 0
         self.error: BaseException | None = None
         con = sqlite3.connect(self.path)
@@ -92,6 +99,8 @@ class Historian:
                 if c not in have:
                     con.execute(f'ALTER TABLE samples ADD COLUMN "{c}" REAL')
             con.execute("CREATE INDEX IF NOT EXISTS samples_run_t ON samples(run, t)")
+            con.execute("CREATE TABLE IF NOT EXISTS audit (run INTEGER, wall REAL, t REAL, source TEXT, "
+                        "peer TEXT, field TEXT, old TEXT, new TEXT, ok INTEGER, reason TEXT)")
             cur = con.execute("INSERT INTO runs (started, source, name, columns, meta) VALUES (?,?,?,?,?)",
                               (time.time(), source, name, json.dumps(self.columns),
                                json.dumps(meta or {})))
@@ -134,6 +143,10 @@ class Historian:
         vals["mode"] = chunk["mode"]
         self.add(chunk["t"], vals)
 
+    def add_event(self, ev: dict[str, Any]) -> None:
+        """Queue one audit event (see :meth:`pendulab.live.loop.LiveLoop.audit`)."""
+        self._q.put(("audit", ev))
+
     # ---------------------------------------------------------------- writer thread
     def _worker(self) -> None:
         try:
@@ -145,6 +158,7 @@ class Historian:
             return
         last_commit = time.monotonic()
         pending = 0
+        events = 0
         try:
             while True:
                 timeout = max(self.commit_interval - (time.monotonic() - last_commit), 0.0)
@@ -152,7 +166,14 @@ class Historian:
                     item = self._q.get(timeout=timeout if not self._stop.is_set() else 0.0)
                 except queue.Empty:
                     item = None
-                if item is not None:
+                if item is not None and item[0] == "audit":
+                    ev = item[1]
+                    con.execute(_AUDIT_SQL, (self.run_id, ev["wall"], ev["t"], ev["source"], ev["peer"],
+                                             ev["field"], json.dumps(ev["old"]), json.dumps(ev["new"]),
+                                             int(bool(ev["ok"])), ev["reason"]))
+                    pending += 1
+                    events += 1
+                elif item is not None:
                     wall, block = item
                     rows = [(self.run_id, float(r[0]), wall,
                              *[None if math.isnan(v) else float(v) for v in r[1:]]) for r in block]
@@ -161,7 +182,9 @@ class Historian:
                 if pending and (time.monotonic() - last_commit >= self.commit_interval
                                 or (item is None and self._stop.is_set())):
                     con.commit()
-                    self.rows_written += pending
+                    self.rows_written += pending - events
+                    self.events_written += events
+                    events = 0
                     self.commits += 1
                     pending = 0
                     last_commit = time.monotonic()
@@ -185,6 +208,10 @@ class Historian:
     def backlog(self) -> int:
         """Rows queued but not yet committed."""
         return self.rows_queued - self.rows_written
+
+
+_AUDIT_SQL = ("INSERT INTO audit (run, wall, t, source, peer, field, old, new, ok, reason) "
+              "VALUES (?,?,?,?,?,?,?,?,?,?)")
 
 
 def _connect_ro(path) -> sqlite3.Connection:
@@ -211,8 +238,41 @@ def history_summary(path) -> dict[str, Any]:
             n, t0, t1 = con.execute("SELECT COUNT(*), MIN(t), MAX(t) FROM samples WHERE run=?",
                                     (rid,)).fetchone()
             runs.append({"run": rid, "started": started, "source": source, "name": name,
-                         "columns": json.loads(columns), "samples": n, "t_first": t0, "t_last": t1})
+                         "columns": json.loads(columns), "samples": n, "t_first": t0, "t_last": t1,
+                         "audit_events": _audit_count(con, rid)})
         return {"file": str(path), "runs": runs, "samples": sum(r["samples"] for r in runs)}
+    finally:
+        con.close()
+
+
+def _has_audit(con: sqlite3.Connection) -> bool:
+    q = "SELECT 1 FROM sqlite_master WHERE type='table' AND name='audit'"
+    return con.execute(q).fetchone() is not None
+
+
+def _audit_count(con: sqlite3.Connection, run: int) -> int:
+    if not _has_audit(con):
+        return 0
+    return int(con.execute("SELECT COUNT(*) FROM audit WHERE run=?", (run,)).fetchone()[0])
+
+
+def read_audit(path, run: int | None = None) -> list[dict[str, Any]]:
+    """The audit trail (writes and refusals), oldest first; ``run=None``: every run."""
+    con = _connect_ro(path)
+    try:
+        if not _has_audit(con):
+            return []
+        q = "SELECT run, wall, t, source, peer, field, old, new, ok, reason FROM audit"
+        args: tuple[int, ...] = ()
+        if run is not None:
+            q += " WHERE run=?"
+            args = (run,)
+        out = []
+        for r in con.execute(q + " ORDER BY rowid", args):
+            out.append({"run": r[0], "wall": r[1], "t": r[2], "source": r[3], "peer": r[4],
+                        "field": r[5], "old": json.loads(r[6]), "new": json.loads(r[7]),
+                        "ok": bool(r[8]), "reason": r[9]})
+        return out
     finally:
         con.close()
 

@@ -10,6 +10,11 @@ number of control periods that have become due since the last anchor
 (``floor((now - t_anchor) * realtime_factor / dt)``), so a late wake-up is caught up on the
 next tick.  A tick that wakes more than one tick period late counts as a missed deadline; a
 backlog of more than ``max_catchup`` simulated seconds is dropped (counted in ``overruns``).
+
+Audit trail: every write and every refusal (Modbus, dashboard) becomes an event ``{seq, wall,
+t, source, peer, field, old, new, ok, reason}`` kept in :attr:`LiveLoop.events` (the last 500)
+and handed to :meth:`LiveLoop.subscribe_audit` subscribers (the historian's ``audit`` table,
+the dashboard's event log).
 """
 
 from __future__ import annotations
@@ -18,15 +23,19 @@ import asyncio
 import dataclasses
 import math
 import time
+from collections import deque
 from collections.abc import Callable
 from typing import Any
 
 import numpy as np
 
 from ..errors import ParameterError
-from .registers import COMMANDS, MAP_VERSION, MODES, STATUS_BITS, RegisterMap, WriteRefused
+from .registers import COMMANDS, MODES, STATUS_BITS, RegisterMap, WriteRefused
 
-__all__ = ["LiveLoop", "TelemetrySource", "gain_fields"]
+__all__ = ["LiveLoop", "TelemetrySource", "gain_fields", "HEARTBEAT_MODES"]
+
+#: ``any``: every heartbeat write feeds the watchdog; ``counter``: only a changed value does
+HEARTBEAT_MODES = ("any", "counter")
 
 _RPM = 60.0 / (2.0 * math.pi)
 
@@ -109,14 +118,23 @@ class LiveLoop(_Publisher):
         half-plane; ``off`` checks ranges only.  The check is linear: saturation can hold a
         loop the check calls unstable (001's own gains at 1 kHz: radius 1.215, they chatter
         at the 10.06 V limit), and cannot rescue one it calls stable from far away.
+    register_map : {"float", "001"}
+        Register layout (:mod:`pendulab.live.registers`).
+    word_order : {"ABCD", "CDAB"}
+        Word order of the float map's float32 pairs.
+    heartbeat_mode : {"any", "counter"}
+        ``counter``: a heartbeat write feeds the watchdog only when the value changes.
     clock : callable
         Monotonic wall clock (injectable for tests).
+
+    The watchdog is not armed until :meth:`arm` (the server calls it once every part listens).
     """
 
     def __init__(self, scenario, *, realtime_factor: float = 1.0, tick: float = 0.01,
                  read_only: bool = False, watchdog_timeout: float = 2.0, remote: bool = False,
                  push_amount: float = 0.5, max_catchup: float = 0.5,
-                 stability_check: str = "sampled",
+                 stability_check: str = "sampled", register_map: str = "float",
+                 word_order: str = "ABCD", heartbeat_mode: str = "any",
                  clock: Callable[[], float] = time.monotonic) -> None:
         super().__init__()
         if not (realtime_factor > 0 and math.isfinite(realtime_factor)):
@@ -126,7 +144,10 @@ class LiveLoop(_Publisher):
         if stability_check not in ("sampled", "continuous", "off"):
             raise ParameterError(
                 f"stability_check must be sampled, continuous or off, got {stability_check!r}")
+        if heartbeat_mode not in HEARTBEAT_MODES:
+            raise ParameterError(f"heartbeat_mode must be any or counter, got {heartbeat_mode!r}")
         self.stability_check = stability_check
+        self.heartbeat_mode = heartbeat_mode
         self.scenario = scenario
         self.name = getattr(scenario, "name", "scenario")
         self.stepper = scenario.stepper()
@@ -143,14 +164,19 @@ class LiveLoop(_Publisher):
         self.base_controller = scenario.controller
         n = len(self.state_names)
         self.gains = gain_fields(self.base_controller, n)
-        self.regmap = RegisterMap(self.state_names, self.gains)
+        self.regmap = RegisterMap(self.state_names, self.gains, layout=register_map,
+                                  word_order=word_order)
         self.mode = 1 if self.base_controller is not None else 0
         self.remote = bool(remote)
         self.watchdog_timeout = float(watchdog_timeout)
         self.push_amount = float(push_amount)
         self.tripped = False
+        self.armed = False
         self.heartbeat = 0
         self.last_heartbeat = clock()
+        self.events: deque[dict[str, Any]] = deque(maxlen=500)
+        self.audit_seq = 0
+        self._audit_subs: list[Callable[[dict[str, Any]], None]] = []
         self.running = True
         self.ticks = 0
         self.missed = 0
@@ -242,7 +268,7 @@ class LiveLoop(_Publisher):
     def _validate(self, changes: dict[str, Any]) -> dict[str, Any]:
         """Check every change; returns the new gain dict.  Raises WriteRefused."""
         if self.read_only:
-            raise WriteRefused("the server is read-only (--read-only)")
+            raise WriteRefused("the server is read-only (read_only)")
         gains = dict(self.gains)
         n = len(self.state_names)
         for name, v in changes.items():
@@ -290,8 +316,47 @@ class LiveLoop(_Publisher):
                 )
         return gains
 
-    def write(self, changes: dict[str, Any], *, source: str = "api") -> None:
+    # ------------------------------------------------------------------ audit
+    def subscribe_audit(self, fn: Callable[[dict[str, Any]], None]) -> None:
+        """Call ``fn(event)`` for every write and refusal (see the module docstring)."""
+        self._audit_subs.append(fn)
+
+    def _old_value(self, name: str) -> Any:
+        if name in self.gains:
+            return self.gains[name]
+        return {"heartbeat": self.heartbeat, "mode": self.mode, "remote": int(self.remote),
+                "watchdog_timeout": self.watchdog_timeout, "push_amount": self.push_amount,
+                "command": None}.get(name)
+
+    def audit(self, *, source: str, peer: str, field: str, old: Any, new: Any, ok: bool,
+              reason: str = "") -> dict[str, Any]:
+        """Record one event (also used by the front ends for refusals before decoding)."""
+        self.audit_seq += 1
+        ev = {"seq": self.audit_seq, "wall": time.time(), "t": float(self._last["t"]),
+              "source": source, "peer": peer, "field": field, "old": old, "new": new, "ok": ok,
+              "reason": reason}
+        self.events.append(ev)
+        for fn in self._audit_subs:
+            fn(ev)
+        return ev
+
+    def _audit_write(self, changes: dict[str, Any], source: str, peer: str, ok: bool,
+                     reason: str = "") -> None:
+        for name, v in changes.items():
+            if name == "heartbeat" and ok:
+                continue  # a heartbeat every few hundred ms is not an event
+            new: Any = v if isinstance(v, int | float | str) or v is None else repr(v)
+            if name == "command" and isinstance(v, int) and v in COMMANDS:
+                new = COMMANDS[v]
+            self.audit(source=source, peer=peer, field=name, old=self._old_value(name), new=new,
+                       ok=ok, reason=reason)
+
+    # ------------------------------------------------------------------ writes
+    def write(self, changes: dict[str, Any], *, source: str = "api", peer: str = "") -> None:
         """Apply a set of named changes atomically (all validated first).
+
+        ``source`` (``modbus``, ``http``...) and ``peer`` (the client's address) go into the
+        audit trail with each field's old and new value.
 
         Raises
         ------
@@ -301,17 +366,21 @@ class LiveLoop(_Publisher):
         """
         try:
             gains = self._validate(changes)
-        except WriteRefused:
+        except WriteRefused as exc:
             self.writes_refused += 1
+            self._audit_write(changes, source, peer, False, str(exc))
             raise
+        self._audit_write(changes, source, peer, True)
         now = self.clock()
         if "watchdog_timeout" in changes:
             self.watchdog_timeout = float(changes["watchdog_timeout"])
         if "push_amount" in changes:
             self.push_amount = float(changes["push_amount"])
         if "heartbeat" in changes:
-            self.heartbeat = int(changes["heartbeat"])
-            self.last_heartbeat = now
+            hb = int(changes["heartbeat"])
+            if self.heartbeat_mode == "any" or hb != self.heartbeat:
+                self.last_heartbeat = now
+            self.heartbeat = hb
         if "remote" in changes:
             self.remote = bool(changes["remote"])
             self.last_heartbeat = now
@@ -323,14 +392,22 @@ class LiveLoop(_Publisher):
         if new_ctrl:
             self._apply_controller()
         if "command" in changes:
-            self.command(COMMANDS[int(changes["command"])])
+            self.command(COMMANDS[int(changes["command"])], _audited=True)
 
-    def command(self, name: str) -> None:
+    def command(self, name: str, *, source: str = "api", peer: str = "", _audited: bool = False) -> None:
         """``start`` (resume and clear a watchdog trip), ``stop`` (pause), ``reset`` (back to
         the initial state), ``push`` (kick the angle rate), ``clear`` (clear a trip)."""
+        refusal = None
         if self.read_only:
+            refusal = "the server is read-only (read_only)"
+        elif name not in COMMANDS.values():
+            refusal = f"unknown command {name!r} (valid: {', '.join(COMMANDS.values())})"
+        if not _audited:
+            self.audit(source=source, peer=peer, field="command", old=None, new=name,
+                       ok=refusal is None, reason=refusal or "")
+        if refusal is not None:
             self.writes_refused += 1
-            raise WriteRefused("the server is read-only (--read-only)")
+            raise WriteRefused(refusal)
         now = self.clock()
         if name == "start":
             if not self.running:
@@ -348,8 +425,11 @@ class LiveLoop(_Publisher):
             self.stepper.kick(self._rate_name() or self.state_names[1], self.push_amount)
         elif name == "clear":
             self._clear_trip(now)
-        else:
-            raise WriteRefused(f"unknown command {name!r} (valid: {', '.join(COMMANDS.values())})")
+
+    def arm(self) -> None:
+        """Start the heartbeat watchdog's clock (called once the server listens)."""
+        self.armed = True
+        self.last_heartbeat = self.clock()
 
     def _clear_trip(self, now: float) -> None:
         self.last_heartbeat = now
@@ -374,7 +454,8 @@ class LiveLoop(_Publisher):
         Returns the number of samples produced (0 when paused or stopped).
         """
         now = self.clock() if now is None else now
-        if self.remote and not self.tripped and now - self.last_heartbeat > self.watchdog_timeout:
+        if (self.remote and self.armed and not self.tripped
+                and now - self.last_heartbeat > self.watchdog_timeout):
             self.tripped = True
             self._apply_controller()
         if not self.running or self.stepper.stopped:
@@ -453,7 +534,7 @@ class LiveLoop(_Publisher):
             if s.get(k):
                 status |= 1 << bit
         v: dict[str, float | int] = {
-            "map_version": MAP_VERSION, "heartbeat": self.heartbeat, "command": 0,
+            "map_version": self.regmap.version, "heartbeat": self.heartbeat, "command": 0,
             "mode": self.mode, "remote": int(self.remote), "status": status,
             "missed_deadlines": min(self.missed, 0xFFFF), "n_states": len(self.state_names),
             "t": s["t"], "watchdog_timeout": self.watchdog_timeout,
@@ -472,6 +553,10 @@ class LiveLoop(_Publisher):
             v[f"x{i}"] = x[nm]
         return v
 
+    def units(self) -> dict[str, str]:
+        """SI unit of every state and of the input (from the plant's signal table)."""
+        return {nm: str(self.plant.signal(nm).unit) for nm in (*self.state_names, self.input_name)}
+
     def info(self) -> dict[str, Any]:
         """Static description for the dashboard."""
         return {"kind": "sim", "name": self.name, "plant": self.plant.kind,
@@ -479,6 +564,8 @@ class LiveLoop(_Publisher):
                 "angle": self.angle_name, "rate": self._rate_name(), "dt": self.dt,
                 "u_max": float(self.stepper.actuator.u_max), "editable": list(self.gains),
                 "read_only": self.read_only, "registers": self.regmap.table(),
+                "register_map": self.regmap.layout, "word_order": self.regmap.word_order,
+                "heartbeat_mode": self.heartbeat_mode, "units": self.units(),
                 "modes": MODES, "commands": list(COMMANDS.values())}
 
 
@@ -515,11 +602,11 @@ class TelemetrySource(_Publisher):
         chunk["_named"] = True  # columns are named, not the Stepper's x matrix
         self._publish(chunk)
 
-    def write(self, changes, *, source: str = "api") -> None:
+    def write(self, changes, *, source: str = "api", peer: str = "") -> None:
         """Always refused: the bridge only observes a device."""
         raise WriteRefused("the serial bridge is read-only (the device runs its own loop)")
 
-    def command(self, name: str) -> None:
+    def command(self, name: str, *, source: str = "api", peer: str = "") -> None:
         """Always refused (see :meth:`write`)."""
         raise WriteRefused("the serial bridge is read-only (the device runs its own loop)")
 

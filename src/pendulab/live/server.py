@@ -4,7 +4,9 @@ In the spirit of pymodbus' "updating server" example: one asyncio event loop run
 real-time task (:meth:`LiveLoop.run`) while pymodbus and aiohttp serve from the same loop.  The
 historian and the serial reader are threads that only exchange queued data with it.
 
-Run as ``pendulab serve SCENARIO.toml`` or ``python -m pendulab.live.server SCENARIO.toml``.
+Run as ``pendulab serve SCENARIO.toml`` or ``python -m pendulab.live.server SCENARIO.toml``
+(a thin wrapper over :mod:`pendulab.commands.serve`).  Library callers build a
+:class:`ServeOptions` and call :func:`build_server`; nothing here reads command-line flags.
 """
 
 from __future__ import annotations
@@ -20,25 +22,35 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from ..errors import ParameterError, PendulabError
+from ..errors import ParameterError
 
 if TYPE_CHECKING:
     from .dashboard import Dashboard
     from .historian import Historian
-    from .modbus import ModbusFrontEnd
+    from .modbus import ModbusFrontEnd, ModbusOptions, ModbusRtuFrontEnd
 
-__all__ = ["LiveServer", "ServerThread", "parse_address", "is_loopback", "default_scenario",
-           "load_live_scenario", "register_table", "check_bind", "main"]
+__all__ = ["LiveServer", "ServerThread", "ServeOptions", "RtuPort", "build_server", "parse_address",
+           "is_loopback", "default_scenario", "load_live_scenario", "register_table", "check_bind",
+           "check_token", "run_server", "main", "MIN_TOKEN_LENGTH"]
 
-#: 001's rig (reaction wheel, its pole-placement gains, 10.06 V, sigma^5 swing-up with the
-#: experiment's negative gain) hanging down: the server swings it up and balances it.
+#: shortest write token accepted (``token``)
+MIN_TOKEN_LENGTH = 16
+
+#: 001's rig (reaction wheel, 10.06 V, sigma^5 swing-up with the experiment's negative gain)
+#: hanging down: the server swings it up and balances it.  The stabilizer is an LQR design
+#: (Q = diag(100, 1, 0.01), R = 1: K = [-77.42, -22.27, -0.2735]), not 001's pole-placement
+#: gains K = [-21401.90, -4201.09, -41.01]: those fail the sampled stability check at 1 kHz
+#: (spectral radius 1.215) and hold the pendulum only by chattering between the voltage limits.
+#: Measured over the last 5 s of a 20 s run (caught at t = 6.0 s in both): 001's gains, mean
+#: |du| per sample / u_max = 1.99 with 71 % of the samples saturated; this LQR, 1.2e-5 and 0 %
+#: (tests/live/test_loop.py::test_default_scenario_does_not_chatter checks it).
 DEFAULT_SCENARIO: dict[str, Any] = {
     "name": "reaction-wheel-001",
-    "description": "001 reaction-wheel pendulum, K = [-21401.90, -4201.09, -41.01], swing-up 5th power",
+    "description": "001 reaction-wheel pendulum, swing-up 5th power, LQR catch (chatter-free)",
     "plant": {"kind": "reaction-wheel"},
     "controller": {
         "type": "swing-up", "law": "sigma-n", "k": -0.5, "n": 5,
-        "stabilizer": {"type": "state-feedback", "K": [-21401.9, -4201.09, -41.01]},
+        "stabilizer": {"type": "lqr", "Q": [100, 1, 0.01], "R": 1},
     },
     "actuator": {"u_max": 10.06},
     "initial": {"theta": math.pi - 0.05},
@@ -62,14 +74,16 @@ def load_live_scenario(path: str | None, overrides: list[str] | None = None):
     return load_scenario(path, overrides)
 
 
-def register_table(path: str | None, overrides: list[str] | None = None) -> list[dict]:
+def register_table(path: str | None, overrides: list[str] | None = None, *, layout: str = "float",
+                   word_order: str = "ABCD") -> list[dict]:
     """The Modbus register map a scenario would be served with (no loop is started)."""
     from .loop import gain_fields
     from .registers import RegisterMap
 
     sc = load_live_scenario(path, overrides)
     names = sc.plant.state_names
-    return RegisterMap(names, gain_fields(sc.controller, len(names))).table()
+    return RegisterMap(names, gain_fields(sc.controller, len(names)), layout=layout,
+                       word_order=word_order).table()
 
 
 def parse_address(text: str, default_port: int, *, what: str) -> tuple[str, int] | None:
@@ -83,10 +97,15 @@ def parse_address(text: str, default_port: int, *, what: str) -> tuple[str, int]
     try:
         p = int(port)
     except ValueError:
-        raise ParameterError(f"--{what}: expected HOST:PORT, got {text!r}") from None
+        raise ParameterError(f"{what}: expected HOST:PORT, got {text!r}") from None
     if not 0 <= p <= 65535:
-        raise ParameterError(f"--{what}: port must be 0..65535, got {p}")
+        raise ParameterError(f"{what}: port must be 0..65535, got {p}")
     return host, p
+
+
+def format_address(host: str, port: int) -> str:
+    """``host:port`` with an IPv6 literal in brackets (``[::1]:5020``)."""
+    return f"[{host}]:{port}" if ":" in host else f"{host}:{port}"
 
 
 def is_loopback(host: str) -> bool:
@@ -104,9 +123,20 @@ def check_bind(*, modbus, http, allow_remote: bool) -> None:
     for what, addr in (("modbus", modbus), ("http", http)):
         if addr is not None and not is_loopback(addr[0]) and not allow_remote:
             raise ParameterError(
-                f"--{what} {addr[0]}:{addr[1]} is reachable beyond this machine; "
-                "pass --allow-remote to bind there (Modbus has no authentication)"
+                f"{what} address {format_address(*addr)} is reachable beyond this machine; "
+                "set allow_remote to bind there (Modbus has no authentication)"
             )
+
+
+def check_token(token: str | None) -> None:
+    """A write token must have at least :data:`MIN_TOKEN_LENGTH` characters (None: no token)."""
+    if token is None:
+        return
+    if not token.strip():
+        raise ParameterError("token: an empty token would disable authentication; omit the token "
+                             "to get a random one")
+    if len(token) < MIN_TOKEN_LENGTH:
+        raise ParameterError(f"token: at least {MIN_TOKEN_LENGTH} characters, got {len(token)}")
 
 
 @dataclass
@@ -116,18 +146,30 @@ class Endpoints:
     modbus: tuple[str, int] | None = None
     http: tuple[str, int] | None = None
     token: str | None = None
+    rtu: str | None = None
 
     def lines(self) -> list[str]:
         """Start-up banner lines."""
         out = []
         if self.modbus:
-            out.append(f"modbus tcp://{self.modbus[0]}:{self.modbus[1]}")
+            out.append(f"modbus tcp://{format_address(*self.modbus)}")
+        if self.rtu:
+            out.append(f"modbus rtu {self.rtu}")
         if self.http:
             q = f"?token={self.token}" if self.token else ""
-            out.append(f"dashboard http://{self.http[0]}:{self.http[1]}/{q}")
+            out.append(f"dashboard http://{format_address(*self.http)}/{q}")
         if self.token:
             out.append(f"write token {self.token}")
         return out
+
+
+@dataclass(frozen=True)
+class RtuPort:
+    """A serial port to serve Modbus RTU on."""
+
+    port: str
+    baud: int = 19200
+    parity: str = "E"
 
 
 class LiveServer:
@@ -138,8 +180,12 @@ class LiveServer:
     source : LiveLoop or TelemetrySource
     modbus, http : (host, port) or None
         Listening addresses (None: that part is off; port 0: any free port).
+    rtu : RtuPort or None
+        Also serve Modbus RTU on this serial port.
+    modbus_options : ModbusOptions or None
+        Unit id, connection cap, idle timeout (TCP and RTU).
     historian : path or None
-        SQLite file to log to.
+        SQLite file to log to (samples and the audit trail).
     historian_rate : float or None
         Samples per second logged (None: every sample).
     commit_interval : float
@@ -147,33 +193,45 @@ class LiveServer:
     allow_remote : bool
         Allow binding beyond loopback (then dashboard writes need a token).
     token : str or None
-        Dashboard write token; generated when bound beyond loopback and not given.
+        Dashboard write token (at least 16 characters); generated when bound beyond loopback
+        and not given.
+    allowed_hosts : sequence of str
+        Host names the dashboard answers to besides IP literals and ``localhost`` (DNS
+        rebinding protection: any other ``Host`` header is refused).
     """
 
     def __init__(self, source, *, modbus=("127.0.0.1", 5020), http=("127.0.0.1", 8050),
+                 rtu: RtuPort | None = None, modbus_options: ModbusOptions | None = None,
                  historian=None, historian_rate: float | None = None, commit_interval: float = 0.5,
                  allow_remote: bool = False, token: str | None = None, update_rate: float = 25.0,
-                 meta: dict | None = None) -> None:
+                 allowed_hosts: tuple[str, ...] = (), meta: dict | None = None) -> None:
         check_bind(modbus=modbus, http=http, allow_remote=allow_remote)
+        check_token(token)
+        if historian_rate is not None and not historian_rate > 0:
+            raise ParameterError(f"historian_rate must be > 0 Hz, got {historian_rate}")
         self.source = source
         self.modbus_addr = modbus
         self.http_addr = http
+        self.rtu_port = rtu
+        self.modbus_options = modbus_options
         self.historian_path = historian
         self.historian_rate = historian_rate
         self.commit_interval = commit_interval
         self.update_rate = update_rate
+        self.allowed_hosts = tuple(allowed_hosts)
         if token is None and http is not None and not is_loopback(http[0]):
             token = secrets.token_urlsafe(16)
         self.token = token
         self.meta = meta or {}
         self.modbus: ModbusFrontEnd | None = None
+        self.rtu: ModbusRtuFrontEnd | None = None
         self.dashboard: Dashboard | None = None
         self.historian: Historian | None = None
         self.endpoints = Endpoints(token=token)
         self._task: asyncio.Task[None] | None = None
 
     async def start(self) -> Endpoints:
-        """Start every part in the running event loop."""
+        """Start every part in the running event loop; the watchdog is armed last."""
         from .loop import LiveLoop
 
         src = self.source
@@ -187,26 +245,37 @@ class LiveServer:
                                            name=src.name, source="sim", meta=self.meta)
                 h, names, inp = self.historian, src.state_names, src.input_name
                 src.subscribe(lambda ch: h.add_stepper_chunk(ch, names, inp))
+                src.subscribe_audit(h.add_event)
             else:
                 self.historian = Historian(self.historian_path, src.columns, rate=None,
                                            commit_interval=self.commit_interval, name=src.name,
                                            source="serial", meta=self.meta)
                 h = self.historian
                 src.subscribe(lambda ch: h.add(ch["t"], ch))
-        if self.modbus_addr is not None:
-            from .modbus import ModbusFrontEnd
+        if self.modbus_addr is not None or self.rtu_port is not None:
+            from .modbus import ModbusDevice, ModbusFrontEnd, ModbusOptions, ModbusRtuFrontEnd
 
             if not isinstance(src, LiveLoop):
                 raise ParameterError("Modbus needs the simulated loop (not available in bridge mode)")
-            self.modbus = await ModbusFrontEnd(src, *self.modbus_addr).start()
-            self.endpoints.modbus = (self.modbus.host, self.modbus.port)
+            opts = self.modbus_options or ModbusOptions()
+            if self.modbus_addr is not None:
+                self.modbus = await ModbusFrontEnd(src, *self.modbus_addr, options=opts).start()
+                self.endpoints.modbus = (self.modbus.host, self.modbus.port)
+            if self.rtu_port is not None:
+                r = self.rtu_port
+                dev = ModbusDevice(src, bad=self.modbus.bad) if self.modbus is not None else None
+                self.rtu = await ModbusRtuFrontEnd(src, r.port, baud=r.baud, parity=r.parity,
+                                                   options=opts, device=dev).start()
+                self.endpoints.rtu = f"{r.port} {r.baud} baud 8{r.parity}{self.rtu.stopbits}"
         if self.http_addr is not None:
             from .dashboard import Dashboard
 
             self.dashboard = await Dashboard(src, *self.http_addr, token=self.token,
-                                             update_rate=self.update_rate).start()
+                                             update_rate=self.update_rate,
+                                             allowed_hosts=self.allowed_hosts).start()
             self.endpoints.http = (self.dashboard.host, self.dashboard.port)
         if isinstance(src, LiveLoop):
+            src.arm()  # the watchdog's clock starts now that every part listens
             self._task = asyncio.create_task(src.run())
         return self.endpoints
 
@@ -220,6 +289,8 @@ class LiveServer:
             self._task = None
         if self.modbus is not None:
             await self.modbus.stop()
+        if self.rtu is not None:
+            await self.rtu.stop()
         if self.dashboard is not None:
             await self.dashboard.stop()
         if self.historian is not None:
@@ -320,27 +391,64 @@ class ServerThread:
         self.stop()
 
 
-def build_from_args(args) -> LiveServer:
-    """A :class:`LiveServer` from parsed ``serve`` arguments."""
-    from .loop import LiveLoop
+@dataclass(frozen=True)
+class ServeOptions:
+    """Everything ``pendulab serve`` configures, as typed values (see :func:`build_server`).
 
-    modbus = parse_address(args.modbus, 5020, what="modbus")
-    http = parse_address(args.http, 8050, what="http")
-    check_bind(modbus=modbus, http=http, allow_remote=args.allow_remote)
-    sc = load_live_scenario(args.scenario, getattr(args, "overrides", None))
-    loop = LiveLoop(sc, realtime_factor=args.realtime_factor, tick=args.tick, read_only=args.read_only,
-                    watchdog_timeout=args.watchdog, remote=args.remote, push_amount=args.push,
-                    stability_check=args.stability_check)
-    if args.historian_rate is not None and args.historian_rate <= 0:
-        raise ParameterError(f"--historian-rate must be > 0 Hz, got {args.historian_rate}")
+    Addresses are ``(host, port)`` or None (that part off).  Field meanings are those of the
+    :class:`LiveLoop`, :class:`LiveServer` and :class:`~pendulab.live.modbus.ModbusOptions`
+    parameters of the same names.
+    """
+
+    scenario: str | None = None
+    overrides: tuple[str, ...] = ()
+    modbus: tuple[str, int] | None = ("127.0.0.1", 5020)
+    http: tuple[str, int] | None = ("127.0.0.1", 8050)
+    rtu: RtuPort | None = None
+    register_map: str = "float"
+    word_order: str = "ABCD"
+    unit_id: int = 1
+    max_connections: int = 16
+    idle_timeout: float = 60.0
+    historian: str | None = None
+    historian_rate: float | None = None
+    commit_interval: float = 0.5
+    read_only: bool = False
+    realtime_factor: float = 1.0
+    tick: float = 0.01
+    allow_remote: bool = False
+    token: str | None = None
+    allowed_hosts: tuple[str, ...] = ()
+    remote: bool = False
+    watchdog_timeout: float = 2.0
+    heartbeat_mode: str = "any"
+    push_amount: float = 0.5
+    stability_check: str = "sampled"
+    update_rate: float = 25.0
+
+
+def build_server(opts: ServeOptions) -> LiveServer:
+    """A :class:`LiveServer` (with its :class:`LiveLoop`) from ``opts``."""
+    from .loop import LiveLoop
+    from .modbus import ModbusOptions
+
+    check_bind(modbus=opts.modbus, http=opts.http, allow_remote=opts.allow_remote)
+    check_token(opts.token)
+    mopts = ModbusOptions(unit_id=opts.unit_id, max_connections=opts.max_connections,
+                          idle_timeout=opts.idle_timeout)
+    sc = load_live_scenario(opts.scenario, list(opts.overrides))
+    loop = LiveLoop(sc, realtime_factor=opts.realtime_factor, tick=opts.tick, read_only=opts.read_only,
+                    watchdog_timeout=opts.watchdog_timeout, remote=opts.remote,
+                    push_amount=opts.push_amount, stability_check=opts.stability_check,
+                    register_map=opts.register_map, word_order=opts.word_order,
+                    heartbeat_mode=opts.heartbeat_mode)
     return LiveServer(
-        loop,
-        modbus=modbus,
-        http=http,
-        historian=Path(args.historian) if args.historian else None,
-        historian_rate=args.historian_rate, commit_interval=args.commit_interval,
-        allow_remote=args.allow_remote, token=args.token, update_rate=args.update_rate,
-        meta={"scenario": args.scenario or "built-in 001"},
+        loop, modbus=opts.modbus, http=opts.http, rtu=opts.rtu, modbus_options=mopts,
+        historian=Path(opts.historian) if opts.historian else None,
+        historian_rate=opts.historian_rate, commit_interval=opts.commit_interval,
+        allow_remote=opts.allow_remote, token=opts.token, update_rate=opts.update_rate,
+        allowed_hosts=opts.allowed_hosts,
+        meta={"scenario": opts.scenario or "built-in 001", "register_map": opts.register_map},
     )
 
 
@@ -354,21 +462,10 @@ def run_server(server: LiveServer) -> int:
 
 
 def main(cmdline: list[str] | None = None) -> int:
-    """``python -m pendulab.live.server [SCENARIO.toml] [options]`` (same options as
-    ``pendulab serve``)."""
-    import argparse
+    """``python -m pendulab.live.server [SCENARIO.toml] [options]``: ``pendulab serve``."""
+    from ..commands.serve import main as serve_main
 
-    from ..commands.serve import add_arguments
-
-    parser = argparse.ArgumentParser(prog="python -m pendulab.live.server",
-                                     description="Serve a scenario's closed loop in real time.")
-    add_arguments(parser)
-    args = parser.parse_args(cmdline)
-    try:
-        return run_server(build_from_args(args))
-    except PendulabError as exc:
-        print(f"pendulab serve: error: {exc}", file=sys.stderr)
-        return 2
+    return serve_main(cmdline)
 
 
 if __name__ == "__main__":  # pragma: no cover
