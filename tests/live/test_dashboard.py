@@ -232,7 +232,8 @@ def test_browser_sees_the_pendulum_move_and_a_gain_change_take_effect(live, rest
             page.wait_for_function(f"Number(document.getElementById('gain-K0').value) === {NEW_K[0]}",
                                    timeout=10000)
             n_events = len(live.loop.events)
-            for text, why in (("", "empty"), ("   ", "empty"), ("abc", "not a number"), ("1e", "not a number")):
+            bad_inputs = (("", "empty"), ("   ", "empty"), ("abc", "not a number"), ("1e", "not a number"))
+            for text, why in bad_inputs:
                 page.fill("#gain-swing_gain", text)
                 page.click("#btn-apply")
                 page.wait_for_function(
@@ -240,11 +241,13 @@ def test_browser_sees_the_pendulum_move_and_a_gain_change_take_effect(live, rest
             assert len(live.loop.events) == n_events        # nothing was sent
             assert live.loop.gains["swing_gain"] == -0.5
             # the event log shows the writes and the refusal (peer, field, old -> new)
-            page.wait_for_function("document.querySelectorAll('#events li.refused').length >= 1", timeout=10000)
+            page.wait_for_function("document.querySelectorAll('#events li.refused').length >= 1",
+                                   timeout=10000)
             log_text = page.inner_text("#events")
             assert "K0" in log_text and "REFUSED" in log_text and "127.0.0.1:" in log_text
             # one quantity per trend chart, each with its unit; the readout uses the same units
-            labels = page.eval_on_selector_all("#trend-panel canvas", "cs => cs.map(c => c.getAttribute('aria-label'))")
+            labels = page.eval_on_selector_all("#trend-panel canvas",
+                                               "cs => cs.map(c => c.getAttribute('aria-label'))")
             assert labels == ["trend of theta in deg", "trend of theta_dot in deg/s",
                               "trend of phi_dot in deg/s", "trend of V in V"]
             readout = page.inner_text("#readout")
@@ -256,3 +259,96 @@ def test_browser_sees_the_pendulum_move_and_a_gain_change_take_effect(live, rest
         finally:
             b.close()
     assert shot.stat().st_size > 10000
+
+
+HOSTILE = """<!DOCTYPE html><html><body>
+<iframe name="sink"></iframe>
+<form id="f1" method="POST" action="{T}/api/command" enctype="text/plain" target="sink">
+<input name='{{"command":"stop","pad":"' value='"}}'></form>
+<form id="f2" method="POST" action="{T}/api/write" target="sink">
+<input name="changes" value="swing_gain=0"></form>
+<script>
+window.results = {{}};
+(async () => {{
+  const body = JSON.stringify({{changes: {{swing_gain: 0}}}});
+  try {{ await fetch("{T}/api/write", {{method: "POST", mode: "no-cors",
+        headers: {{"Content-Type": "text/plain"}}, body}}); window.results.nocors = "sent"; }}
+  catch (e) {{ window.results.nocors = "error"; }}
+  try {{ await fetch("{T}/api/write", {{method: "POST", headers: {{"Content-Type": "application/json"}},
+        body}}); window.results.cors = "answered"; }}
+  catch (e) {{ window.results.cors = "blocked"; }}
+  try {{ await fetch("{T}/api/command", {{method: "POST", mode: "no-cors",
+        body: JSON.stringify({{command: "stop"}})}}); }} catch (e) {{}}
+  await new Promise((ok) => {{
+    const ws = new WebSocket("{W}/ws");
+    ws.onmessage = () => {{ window.results.ws = "message"; }};
+    ws.onerror = () => {{ window.results.ws = window.results.ws || "error"; }};
+    ws.onclose = () => ok();
+    setTimeout(ok, 3000);
+  }});
+  document.getElementById("f1").submit();
+  await new Promise((ok) => setTimeout(ok, 500));
+  document.getElementById("f2").submit();
+  await new Promise((ok) => setTimeout(ok, 500));
+  window.results.done = true;
+}})();
+</script></body></html>"""
+
+
+def _serve_page(html: str):
+    """Serve ``html`` at / from another loopback port (the hostile site); returns (server, url)."""
+    import http.server
+    import threading
+
+    class H(http.server.BaseHTTPRequestHandler):
+        def do_GET(self):  # noqa: N802 - http.server's API
+            data = html.encode()
+            self.send_response(200)
+            self.send_header("Content-Type", "text/html")
+            self.send_header("Content-Length", str(len(data)))
+            self.end_headers()
+            self.wfile.write(data)
+
+        def log_message(self, *a):  # quiet
+            pass
+
+    srv = http.server.ThreadingHTTPServer(("127.0.0.1", 0), H)
+    threading.Thread(target=srv.serve_forever, daemon=True).start()
+    return srv, f"http://127.0.0.1:{srv.server_address[1]}/"
+
+
+def test_hostile_page_in_chromium_changes_nothing(live):
+    """A page from another local port tries a no-cors text/plain fetch, a CORS JSON fetch, two
+    HTML form POSTs and a WebSocket; a page reached through a rebound host name loads the
+    dashboard itself.  Nothing changes, and the refusals are counted."""
+    pw = _browser()
+    port = live.endpoints.http[1]
+    target = f"http://127.0.0.1:{port}"
+    srv, url = _serve_page(HOSTILE.format(T=target, W=f"ws://127.0.0.1:{port}"))
+    lp = live.loop
+    before = (dict(lp.gains), lp.running, lp.mode, lp.audit_seq)
+    refused0 = sum(live.server.dashboard.refused.values())
+    try:
+        with pw.sync_playwright() as p:
+            b = p.chromium.launch(executable_path="/usr/bin/chromium", headless=True,
+                                  args=["--no-sandbox", "--disable-gpu", "--disable-background-networking",
+                                        "--disable-component-update", "--disable-sync", "--no-first-run",
+                                        "--host-resolver-rules=MAP rebind.test 127.0.0.1"])
+            try:
+                page = b.new_page()
+                page.goto(url)
+                page.wait_for_function("window.results && window.results.done === true", timeout=20000)
+                results = page.evaluate("window.results")
+                # DNS rebinding: the attacker's name now resolves to this machine
+                resp = page.goto(f"http://rebind.test:{port}/api/state")
+                rebind_status = resp.status if resp else None
+            finally:
+                b.close()
+    finally:
+        srv.shutdown()
+    assert results["cors"] == "blocked" and results.get("ws") != "message"
+    assert rebind_status == 403
+    assert (dict(lp.gains), lp.running, lp.mode, lp.audit_seq) == before     # nothing changed
+    refused = live.server.dashboard.refused
+    assert sum(refused.values()) - refused0 >= 5, refused
+    assert any("Origin" in k for k in refused) and any("Host" in k for k in refused)

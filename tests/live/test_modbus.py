@@ -126,26 +126,178 @@ def _healthy(live) -> None:
 
 @pytest.mark.parametrize("pdu, code", [
     (bytes([0x50, 1, 2, 3]), 1),                       # unknown function code
-    (bytes([0x2B, 0x0E]), None),                       # MEI, truncated
+    (bytes([0x2B, 0x0E]), 3),                          # MEI 14, truncated
+    (bytes([0x2B, 0x0D, 0, 0]), 1),                    # MEI 13 (CANopen): not supported
+    (bytes([0x2B, 0x0E, 4, 0x99]), 2),                 # individual object that does not exist
+    (bytes([0x2B, 0x0E, 5, 0]), 3),                    # read device id code 5
     (struct.pack(">BHH", 3, 65535, 2), 2),             # read past the end of the address space
     (struct.pack(">BHH", 3, 150, 1), 2),               # an undefined gap
-    (struct.pack(">BHH", 3, 0, 0), (3, 1)),            # count 0 (pymodbus: 1, decode error)
-    (struct.pack(">BHH", 3, 0, 200), (3, 1)),          # count > 125
+    (struct.pack(">BHH", 3, 0, 0), 3),                 # count 0
+    (struct.pack(">BHH", 3, 0, 126), 3),               # count > 125
+    (struct.pack(">BHH", 4, 0, 200), 3),
+    (struct.pack(">BHH", 3, 0, 1) + b"\x00", 3),       # one byte too many
     (struct.pack(">BHH", 1, 0, 8), 1),                 # coils do not exist here
     (struct.pack(">BHH", 5, 2, 0xFF00), 1),            # write coil into the command register
-    (struct.pack(">BHHB", 16, 200, 2, 3) + b"\x00\x01\x02", None),  # byte count mismatch
+    (struct.pack(">BHH", 15, 0, 1) + b"\x01\x01", 1),
+    (bytes([0x07]), 1),                                # read exception status
+    (struct.pack(">BHH", 8, 0xE42D, 0), 1),            # diagnostics, odd sub-function
+    (bytes([0x11]), 1),                                # report server id
+    (struct.pack(">BH", 0x18, 0), 1),                  # read FIFO
+    (bytes([0x83, 0, 0, 0, 1]), 1),                    # an exception code as a request
+    (struct.pack(">BHHB", 16, 200, 2, 3) + b"\x00\x01\x02", 3),  # byte count mismatch
+    (struct.pack(">BHHB", 16, 200, 0, 0), 3),          # quantity 0
     (struct.pack(">BHH", 6, 2, 77), 3),                # unknown command value
+    (struct.pack(">BHH", 6, 300, 1), 2),               # read-only register
 ])
-def test_malformed_requests_get_exception_responses(live, pdu, code):
+def test_malformed_requests_get_spec_exception_responses(live, pdu, code):
     resp = _exchange(live.endpoints.modbus[1], _mbap(0x1234, pdu))
-    if code is not None:
-        assert len(resp) >= 9, resp
-        # pymodbus answers a function code it cannot decode with 0x80 (not fc | 0x80)
-        assert resp[7] in (pdu[0] | 0x80, 0x80) and resp[8] in (code if isinstance(code, tuple) else (code,))
-        assert struct.unpack(">H", resp[:2])[0] == 0x1234  # same transaction
-    elif resp:
-        assert resp[7] & 0x80  # if it answers at all, it is an exception
+    assert len(resp) == 9, resp.hex()
+    assert struct.unpack(">HHHB", resp[:7]) == (0x1234, 0, 3, 1)        # same transaction, unit
+    assert resp[7] == (pdu[0] | 0x80) and resp[8] == code, resp.hex()
     _healthy(live)
+
+
+def test_pipelined_requests_get_every_answer_in_order(live):
+    """Five requests in one TCP segment (as SCADA masters send them): five answers, in order."""
+    frames = [_mbap(100 + i, struct.pack(">BHH", 3, a, 2)) for i, a in enumerate((8, 300, 320, 322, 310))]
+    frames.append(_mbap(200, bytes([0x50])))                                 # an exception too
+    with socket.create_connection(("127.0.0.1", live.endpoints.modbus[1]), timeout=3) as s:
+        s.sendall(b"".join(frames))
+        data = b""
+        while len(data) < 5 * 13 + 9:
+            chunk = s.recv(4096)
+            assert chunk, data.hex()
+            data += chunk
+    tids = []
+    off = 0
+    while off < len(data):
+        tid, _, length = struct.unpack_from(">HHH", data, off)
+        tids.append(tid)
+        off += 6 + length
+    assert tids == [100, 101, 102, 103, 104, 200]
+    assert data[-2:] == bytes([0xD0, 1])
+
+
+def test_fc6_and_fc16_answers_are_as_specified(live):
+    port = live.endpoints.modbus[1]
+    for pdu in (struct.pack(">BHH", 6, 2, 5),          # command 5 (clear) into the command register
+                struct.pack(">BHH", 6, 3, 1)):         # mode 1 (already auto)
+        resp = _exchange(port, _mbap(3, pdu))
+        assert resp[7:] == pdu                         # the echo of the request
+    pdu = struct.pack(">BHHB", 16, 12, 2, 4) + struct.pack(">2H", *encode_f32(0.2))  # push_amount
+    resp = _exchange(port, _mbap(4, pdu))
+    assert resp[7:] == struct.pack(">BHH", 16, 12, 2)
+
+
+def test_device_identification_basic_objects(live):
+    from pymodbus.client import ModbusTcpClient
+
+    resp = _exchange(live.endpoints.modbus[1], _mbap(5, bytes([0x2B, 0x0E, 1, 0])))
+    assert resp[7:14] == bytes([0x2B, 0x0E, 1, 0x81, 0, 0, 3])
+    c = ModbusTcpClient("127.0.0.1", port=live.endpoints.modbus[1], timeout=3)
+    assert c.connect()
+    try:
+        r = c.read_device_information(read_code=1, object_id=0)
+        one = c.read_device_information(read_code=4, object_id=2)
+    finally:
+        c.close()
+    assert not r.isError()
+    assert r.information[0] == b"pendulab" and r.information[1] == b"pendulab-live"
+    from importlib.metadata import version
+
+    assert one.information == {2: version("pendulab").encode()}
+
+
+def test_other_unit_ids_get_no_answer(live):
+    port = live.endpoints.modbus[1]
+    assert _exchange(port, _mbap(6, struct.pack(">BHH", 3, 0, 1), unit=2), timeout=0.5) == b""
+    assert _exchange(port, _mbap(6, struct.pack(">BHH", 3, 0, 1), unit=0), timeout=0.5) == b""
+    assert _exchange(port, _mbap(6, struct.pack(">BHH", 3, 0, 1), unit=1))[7] == 3
+
+
+def test_connection_cap_and_idle_timeout():
+    from pendulab.live.loop import LiveLoop
+    from pendulab.live.modbus import ModbusOptions
+    from pendulab.live.server import LiveServer, ServerThread
+
+    from .conftest import scenario_001
+
+    opts = ModbusOptions(max_connections=3, idle_timeout=0.5)
+    with ServerThread(LiveServer(LiveLoop(scenario_001()), modbus=("127.0.0.1", 0), http=None,
+                                 modbus_options=opts)) as st:
+        port = st.endpoints.modbus[1]
+        socks = [socket.create_connection(("127.0.0.1", port), timeout=5) for _ in range(3)]
+        wait_for(lambda: len(st.server.modbus.connections) == 3, what="3 connections")
+        extra = socket.create_connection(("127.0.0.1", port), timeout=5)
+        try:
+            assert extra.recv(16) == b""                # closed at once: over the cap
+        except ConnectionResetError:
+            pass
+        extra.close()
+        for s in socks:                                 # idle clients are closed by the server
+            try:
+                assert s.recv(16) == b""
+            except ConnectionResetError:
+                pass
+            s.close()
+        stats = st.server.modbus.stats()
+        assert stats["connections_refused"] >= 1 and stats["idle_closed"] == 3
+        # and a new client is served again
+        assert _exchange(port, _mbap(1, struct.pack(">BHH", 3, 0, 1)))[7] == 3
+
+
+def test_fuzzed_frames_never_print_a_traceback_and_the_log_is_bounded(tmp_path):
+    """2 000 seeded random frames (valid MBAP with random PDUs, and raw garbage) against a
+    server subprocess: no traceback, a few log lines, still serving."""
+    import random
+    import re
+    import sys
+    import time
+
+    proc = subprocess.Popen([sys.executable, "-m", "pendulab.live.server", "--modbus", "127.0.0.1:0",
+                             "--http", "off"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        port = None
+        for line in proc.stdout:
+            if m := re.match(r"modbus tcp://127\.0\.0\.1:(\d+)", line):
+                port = int(m.group(1))
+            if line.strip() == "ready":
+                break
+        assert port
+        rng = random.Random(11)
+        s = socket.create_connection(("127.0.0.1", port), timeout=5)
+        sent = 0
+        for i in range(2000):
+            if i % 10 == 9:
+                frame = bytes(rng.randrange(256) for _ in range(rng.randrange(1, 40)))
+            else:
+                fc = rng.choice([0, 1, 2, 3, 4, 5, 6, 7, 8, 15, 16, 17, 20, 23, 24, 43, 0x83, 0xFF])
+                pdu = bytes([fc]) + bytes(rng.randrange(256) for _ in range(rng.randrange(0, 20)))
+                frame = _mbap(i & 0xFFFF, pdu)
+            try:
+                s.sendall(frame)
+                sent += 1
+            except OSError:                            # the server closed a desynchronised stream
+                s.close()
+                s = socket.create_connection(("127.0.0.1", port), timeout=5)
+            if i % 50 == 0:
+                s.settimeout(0.001)
+                try:
+                    while s.recv(65536):
+                        pass
+                except (TimeoutError, BlockingIOError, ConnectionResetError, OSError):
+                    pass
+                s.settimeout(5)
+        s.close()
+        time.sleep(0.3)
+        resp = _exchange(port, _mbap(7, struct.pack(">BHH", 3, 8, 2)))
+        assert resp[7] == 3 and resp[8] == 4
+    finally:
+        proc.terminate()
+        _, err = proc.communicate(timeout=30)
+    print(f"FUZZ {sent} frames sent, {len(err)} bytes of stderr")
+    assert "Traceback" not in err
+    assert len(err) < 20000, err[-2000:]
 
 
 @pytest.mark.parametrize("frame", [
@@ -192,6 +344,7 @@ def test_read_only_server_refuses_writes_with_exception_1():
         w = _exchange(port, _mbap(1, struct.pack(">BHHB", 16, 200, 2, 4) + payload))
         r = _exchange(port, _mbap(2, struct.pack(">BHH", 3, 5, 1)))
     assert w[7] == 0x90 and w[8] == 1
+    assert lp.events[-1]["ok"] is False and "read-only" in lp.events[-1]["reason"]
     status = struct.unpack(">H", r[9:11])[0]
     assert status & (1 << 2)  # the read-only bit
     assert lp.gains["K0"] == K001[0]
