@@ -643,7 +643,9 @@ class ModbusRtuFrontEnd:
                 loop, lambda: _RtuProtocol(self), self.port, baudrate=self.baud, bytesize=8,
                 parity=self.parity, stopbits=self.stopbits, timeout=0)
         except Exception as exc:  # noqa: BLE001 - pyserial raises SerialException/OSError/ValueError
-            raise PendulabError(f"Modbus RTU cannot open {self.port}: {exc}") from None
+            hint = (" (a pseudo-terminal accepts parity N only)"
+                    if self.parity != "N" and "Invalid argument" in str(exc) else "")
+            raise PendulabError(f"Modbus RTU cannot open {self.port}: {exc}{hint}") from None
         self.up = True
 
     async def start(self) -> ModbusRtuFrontEnd:
