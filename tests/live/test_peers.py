@@ -63,7 +63,8 @@ def test_modbus_serial_reads_writes_and_sees_spec_exceptions(modbus_serial):
     print("MODBUS-SERIAL", json.dumps(out))
     assert out["t"] > 0 and abs(out["angle_deg"]) < 45
     assert out["write"]["ok"] and out["K"] == NEW_K and k_loop == NEW_K
-    assert (out["unstable"]["code"], out["half"]["code"], out["coil"]["code"], out["gap"]["code"]) == (3, 2, 1, 2)
+    codes = [out[k]["code"] for k in ("unstable", "half", "coil", "gap")]
+    assert codes == [3, 2, 1, 2]
     assert out["fc6_clear"]["ok"] and out["input"]["value"] == 2
     assert out["ident"]["ok"] and out["ident"]["value"]["0"] == "pendulab"
 
@@ -157,8 +158,8 @@ def test_mbpoll_rtu_master_through_a_pty_pair(pty_pair, caplog):
         assert w.returncode == 0, w.stdout + w.stderr
         k = st.call(lambda: list(lp.stepper.controller.stabilizer.K))
         bad = _mbpoll(*rtu, "-r", "3", master_end, "--", "9")
-        other = _mbpoll("-m", "rtu", "-b", "19200", "-P", "none", "-s", "2", "-a", "7", "-0", "-1", "-o", "0.5",
-                        "-r", "0", master_end)
+        other = _mbpoll("-m", "rtu", "-b", "19200", "-P", "none", "-s", "2", "-a", "7", "-0", "-1",
+                        "-o", "0.5", "-r", "0", master_end)
         assert abs(deg) < 45 and k == NEW_K
         assert bad.returncode != 0 and "Illegal data value" in bad.stdout + bad.stderr
         assert other.returncode != 0 and "timed out" in (other.stdout + other.stderr).lower()
