@@ -81,7 +81,8 @@ class GeneratedCode:
 
 
 def generate(scenario, *, target: Literal["c", "arduino-esp32"] = "c",
-             float_type: Literal["float32", "float64"] | None = None, tol: float = 0.05) -> GeneratedCode:
+             float_type: Literal["float32", "float64"] | None = None, tol: float = 0.05,
+             hil: bool = False) -> GeneratedCode:
     """Generate the C code of a loaded scenario (:func:`pendulab.sim.scenario.load_scenario`).
 
     Parameters
@@ -95,6 +96,8 @@ def generate(scenario, *, target: Literal["c", "arduino-esp32"] = "c",
         whose FPU is single precision).
     tol : float
         Relative closed-loop pole move that counts as fragile.
+    hil : bool
+        Also emit the hardware-in-the-loop device side (:mod:`pendulab.codegen._hil`).
     """
     data = getattr(scenario, "data", {}) or {}
     ctl = data.get("controller", {}) if isinstance(data, dict) else {}
@@ -104,12 +107,12 @@ def generate(scenario, *, target: Literal["c", "arduino-esp32"] = "c",
     return generate_loop(name=scenario.name, description=getattr(scenario, "description", ""),
                          plant=scenario.plant, controller=scenario.controller, dt=scenario.run.dt,
                          actuator=scenario.actuator, sensors=scenario.sensors, target=target,
-                         float_type=float_type, tol=tol, at=at)
+                         float_type=float_type, tol=tol, at=at, hil=hil)
 
 
 def generate_loop(*, name: str, plant, controller, dt: float, actuator=None, sensors=(),
                   description: str = "", target: str = "c", float_type: str | None = None,
-                  tol: float = 0.05, at: str | None = None) -> GeneratedCode:
+                  tol: float = 0.05, at: str | None = None, hil: bool = False) -> GeneratedCode:
     """:func:`generate` from the parts (any :mod:`pendulab.controllers` object, e.g. an
     :class:`~pendulab.controllers.LTIController`, which scenario files cannot express)."""
     import numpy as np
@@ -211,6 +214,10 @@ def generate_loop(*, name: str, plant, controller, dt: float, actuator=None, sen
     files = {f"{spec.name}.h": _c.emit_header(spec), f"{spec.name}.c": _c.emit_source(spec)}
     if target == "arduino-esp32":
         files[f"{spec.name}.ino"] = _arduino.emit_sketch(spec)
+    if hil:
+        from ._hil import emit_files
+
+        files.update(emit_files(spec, target))
     for m in msgs:
         warnings.warn(m, CodegenWarning, stacklevel=2)
     return GeneratedCode(name=spec.name, target=target, float_type=ft, dt=float(dt), files=files,

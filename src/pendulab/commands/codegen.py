@@ -28,6 +28,9 @@ def register(sub) -> None:
                    help="override a scenario key, e.g. --set run.dt=0.005")
     p.add_argument("--tol", type=float, default=0.05,
                    help="relative closed-loop pole move counted as fragile (default 0.05)")
+    p.add_argument("--hil", action="store_true",
+                   help="add the hardware-in-the-loop device side (frame protocol for `pendulab hil`; "
+                   "with --target c also <name>_hil_main.c, a virtual MCU for this host)")
     p.add_argument("--force", action="store_true", help="write into an existing, non-empty directory")
     p.add_argument("--json", action="store_true", help="machine-readable summary")
     p.set_defaults(run=run)
@@ -43,7 +46,7 @@ def run(args: argparse.Namespace) -> int:
     sc = load_scenario(args.scenario, args.overrides)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # collected in code.warnings and printed below
-        code = generate(sc, target=args.target, float_type=args.float_type, tol=args.tol)
+        code = generate(sc, target=args.target, float_type=args.float_type, tol=args.tol, hil=args.hil)
     out = args.out or code.name
     paths = code.write(out, force=args.force)
     summary = code.summary()

@@ -1,0 +1,156 @@
+"""Hardware-in-the-loop: the generated firmware, compiled for this host, is the device (a
+"virtual MCU" on one end of a socat pty pair); pendulab runs the plant in real time."""
+
+from __future__ import annotations
+
+import json
+import shutil
+import subprocess
+import sys
+import threading
+from pathlib import Path
+
+import pytest
+
+from .conftest import need_binary, wait_for
+
+ROOT = Path(__file__).resolve().parents[2]
+SCENARIO = ROOT / "examples" / "reaction-wheel-swingup.toml"   # encoder on theta, FD velocity
+NEAR_UP = ["initial.theta=0.1"]
+
+
+def _scenario():
+    from pendulab.sim.scenario import load_scenario
+
+    return load_scenario(SCENARIO, NEAR_UP)
+
+
+@pytest.fixture(scope="module")
+def mcu(tmp_path_factory):
+    """The virtual MCU: `pendulab codegen --target c --hil` output built with gcc -Werror."""
+    gcc = shutil.which("gcc")
+    if gcc is None:
+        pytest.skip("gcc not installed (scripts/system-deps.sh: apt-get install gcc)")
+    import warnings
+
+    from pendulab.codegen import generate
+
+    d = tmp_path_factory.mktemp("fw")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        code = generate(_scenario(), target="c", hil=True)
+    code.write(d, force=True)
+    exe = d / "mcu"
+    r = subprocess.run([gcc, "-std=c99", "-Wall", "-Wextra", "-Werror", "-O2", "-o", str(exe),
+                        *map(str, sorted(d.glob("*.c"))), "-lm"], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    return exe
+
+
+@pytest.fixture
+def link(tmp_path):
+    socat = need_binary("socat")
+    a, b = tmp_path / "mcu", tmp_path / "host"
+    proc = subprocess.Popen([socat, f"pty,raw,echo=0,link={a}", f"pty,raw,echo=0,link={b}"],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    wait_for(lambda: a.exists() and b.exists(), timeout=10, what="socat ptys")
+    yield str(a), str(b), proc
+    proc.terminate()
+    proc.wait(10)
+
+
+def _start_mcu(exe, dev, *extra):
+    return subprocess.Popen([str(exe), dev, *map(str, extra)], stdout=subprocess.DEVNULL,
+                            stderr=subprocess.PIPE, text=True)
+
+
+def test_virtual_mcu_balances_the_twin(mcu, link):
+    import numpy as np
+
+    from pendulab.live.hil import HILOptions, run_hil
+
+    dev, host, _ = link
+    p = _start_mcu(mcu, dev)
+    try:
+        res = run_hil(_scenario(), HILOptions(port=host, duration=3.0, silence=1.0))
+    finally:
+        p.terminate()
+        p.wait(10)
+    s = res.summary()
+    print("HIL", json.dumps({k: s[k] for k in ("samples", "replies", "late", "round_trip_ms",
+                                              "period_start_lateness_ms", "max_abs_angle_last_s")}))
+    assert res.safe_state is None and res.samples == 3000
+    assert res.replies > 0.5 * res.samples and res.bad_frames == 0
+    assert s["max_abs_angle_last_s"] < 0.02                 # caught from 0.1 rad and held
+    assert np.all(np.abs(res.u) <= 10.06)
+
+
+def test_silent_device_trips_the_safe_state(mcu, link):
+    """The device answers 300 frames, then stays silent: the CLI reports the safe state (exit 3)."""
+    dev, host, _ = link
+    p = _start_mcu(mcu, dev, 300)
+    try:
+        r = subprocess.run([sys.executable, "-m", "pendulab", "hil", str(SCENARIO), "--port", host,
+                            "--set", NEAR_UP[0], "--duration", "3", "--silence", "0.2", "--json"],
+                           capture_output=True, text=True, timeout=60)
+    finally:
+        p.terminate()
+        p.wait(10)
+    assert r.returncode == 3, r.stdout + r.stderr
+    out = json.loads(r.stdout)
+    assert "silent" in out["safe_state"] and out["t_safe"] >= 0.3
+    assert 0 < out["replies"] <= 300 and "Traceback" not in r.stderr
+
+
+def test_vanishing_port_puts_the_plant_in_the_safe_state(mcu, link):
+    from pendulab.live.hil import HILOptions, run_hil
+
+    dev, host, socat = link
+    p = _start_mcu(mcu, dev)
+    lines = []
+    timer = threading.Timer(1.0, socat.terminate)
+    try:
+        timer.start()
+        res = run_hil(_scenario(), HILOptions(port=host, duration=5.0, silence=2.0), progress=lines.append)
+    finally:
+        timer.cancel()
+        p.terminate()
+        p.wait(10)
+    assert res.safe_state is not None and "vanished" in res.safe_state, res.safe_state
+    assert res.u[-1] == 0.0 and any("safe state" in ln for ln in lines)
+
+
+def test_frame_protocol_round_trip_and_resync():
+    from pendulab.codegen import _hil as P
+
+    f = P.encode_sensor([("a", "i32", ""), ("b", "f32", "")], [-123456, 1.5], 7)
+    parser = P.FrameParser()
+    garbage = b"\x00\xa5\x13" + P.frame(P.COMMAND, 1, b"\x00" * 10)[:-1] + b"\xff"  # bad CRC
+    frames = parser.feed(garbage + f[:5]) + parser.feed(f[5:])
+    assert frames == [(P.SENSOR, 7, f[6:-2])] and parser.bad >= 1
+    import struct
+
+    assert struct.unpack("<if", frames[0][2]) == (-123456, 1.5)
+    assert P.crc16(b"123456789") == 0x4B37                  # CRC-16/MODBUS check value
+    with pytest.raises(ValueError):
+        P.decode_command(b"\x00")
+
+
+def test_hil_missing_device_is_a_one_line_error(link):
+    _, host, _ = link
+    r = subprocess.run([sys.executable, "-m", "pendulab", "hil", str(SCENARIO), "--port", host,
+                        "--duration", "1"], capture_output=True, text=True, timeout=60)
+    assert r.returncode != 0 and "HELLO_REPLY" in r.stderr and "Traceback" not in r.stderr
+
+
+def test_arduino_target_gets_the_hil_sketch():
+    import warnings
+
+    from pendulab.codegen import generate
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        code = generate(_scenario(), target="arduino-esp32", hil=True)
+    ino = code.files[f"{code.name}.ino"]
+    assert f"{code.name}_hil_feed" in ino and "Serial.write" in ino
+    assert f"{code.name}_hil.c" in code.files and f"{code.name}_hil_main.c" not in code.files
