@@ -11,7 +11,15 @@ at ``--poll-hz`` and one dashboard WebSocket.  Reported:
 - ``modbus``: read round-trip p50/p99/max over all clients, requests, errors;
 - ``dashboard``: WebSocket messages per second (configured 25);
 - ``historian``: rows in the file after a graceful stop vs control periods run (lost = 0 is the
-  requirement), rows/s, and the raw insert capacity of one Historian fed as fast as possible.
+  requirement), rows/s, and the raw insert capacity of one Historian fed as fast as possible;
+- ``missed_deadlines_ratio``: the loop's missed-deadline fraction divided by the bare loop's
+  (``os_baseline``) on the same host (a baseline of 0 is floored at one tick, and said so);
+- ``pipelined``: one Modbus TCP connection sending ``--batch`` FC3 requests per segment for
+  ``--pipeline-seconds``: answers per second (every request answered, in order);
+- ``flood``: ``--flood`` connection attempts at once against the connection cap: accepted,
+  closed by the cap, and the loop's missed deadlines during the flood;
+- ``hil``: the generated firmware built with gcc as a virtual MCU on a socat pty pair,
+  ``pendulab hil`` for ``--hil-seconds``: round trip p50/p99/max, jitter (std), late fraction.
 
 Usage::
 
@@ -79,7 +87,10 @@ async def _ws_client(url: str, until: float, out: dict) -> None:
     import aiohttp
 
     n = 0
-    async with aiohttp.ClientSession() as s, s.ws_connect(url) as ws:
+    async with aiohttp.ClientSession() as s:
+        async with s.get(url.replace("/ws", "/")) as r:  # the page's CSRF token
+            csrf = re.search(r'name="pendulab-csrf" content="([^"]+)"', await r.text()).group(1)
+        ws = await s.ws_connect(f"{url}?csrf={csrf}")
         t0 = time.monotonic()
         while time.monotonic() < until:
             try:
@@ -89,6 +100,90 @@ async def _ws_client(url: str, until: float, out: dict) -> None:
                 break
         out["messages"] = n
         out["seconds"] = time.monotonic() - t0
+        await ws.close()
+
+
+async def _pipelined(port: int, seconds: float, batch: int) -> dict:
+    """Requests per second on one connection with ``batch`` requests in each segment."""
+    import struct
+
+    reader, writer = await asyncio.open_connection("127.0.0.1", port)
+    req = b"".join(struct.pack(">HHHBBHH", i, 0, 6, 1, 3, 300, 14) for i in range(batch))
+    resp_len = 9 + 28
+    n = 0
+    t0 = time.perf_counter()
+    while time.perf_counter() - t0 < seconds:
+        writer.write(req)
+        await reader.readexactly(resp_len * batch)
+        n += batch
+    dt = time.perf_counter() - t0
+    writer.close()
+    return {"batch": batch, "requests": n, "seconds": dt, "requests_per_s": n / dt}
+
+
+async def _flood(port: int, n: int) -> dict:
+    """Open ``n`` connections at once; count the ones the server keeps vs closes."""
+    socks = []
+    failed = 0
+    for _ in range(n):
+        try:
+            socks.append(await asyncio.wait_for(asyncio.open_connection("127.0.0.1", port), 2.0))
+        except (OSError, TimeoutError):
+            failed += 1
+    await asyncio.sleep(0.5)
+    closed = 0
+    for r, w in socks:
+        try:
+            if await asyncio.wait_for(r.read(1), 0.01) == b"":
+                closed += 1
+        except TimeoutError:
+            pass
+        w.close()
+    return {"attempts": n, "connect_failed": failed, "closed_by_server": closed,
+            "kept_open": len(socks) - closed}
+
+
+def _hil(seconds: float) -> dict:
+    """The HIL round trip with the generated firmware as a virtual MCU on a pty pair."""
+    import shutil
+    import warnings
+
+    if not (shutil.which("gcc") and shutil.which("socat")):
+        return {"skipped": "needs gcc and socat"}
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "src"))
+    from pendulab.codegen import generate
+    from pendulab.live.hil import HILOptions, run_hil
+    from pendulab.sim.scenario import load_scenario
+
+    sc = load_scenario(Path(__file__).resolve().parents[1] / "examples" / "reaction-wheel-swingup.toml",
+                       ["initial.theta=0.1"])
+    with tempfile.TemporaryDirectory() as d:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            generate(sc, target="c", hil=True).write(d, force=True)
+        exe = Path(d) / "mcu"
+        subprocess.run(["gcc", "-std=c99", "-O2", "-o", str(exe), *map(str, Path(d).glob("*.c")), "-lm"],
+                       check=True)
+        a, b = Path(d) / "mcu.pty", Path(d) / "host.pty"
+        socat = subprocess.Popen(["socat", f"pty,raw,echo=0,link={a}", f"pty,raw,echo=0,link={b}"],
+                                 stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        try:
+            for _ in range(100):
+                if a.exists() and b.exists():
+                    break
+                time.sleep(0.05)
+            mcu = subprocess.Popen([str(exe), str(a)], stderr=subprocess.DEVNULL)
+            try:
+                res = run_hil(sc, HILOptions(port=str(b), duration=seconds, silence=1.0))
+            finally:
+                mcu.terminate()
+                mcu.wait(10)
+        finally:
+            socat.terminate()
+            socat.wait(10)
+    s = res.summary()
+    return {k: s[k] for k in ("samples", "replies", "late", "late_fraction", "bad_frames", "safe_state",
+                              "round_trip_ms", "period_start_lateness_ms", "max_abs_angle_last_s")}
 
 
 def _historian_capacity(seconds: float = 3.0) -> dict:
@@ -139,8 +234,18 @@ async def _run(args) -> dict:
             *[_modbus_client(mb, args.poll_hz, until, rtts, errors) for _ in range(args.clients)],
             _ws_client(f"http://127.0.0.1:{http}/ws", until, ws),
         )
-        async with aiohttp.ClientSession() as s, s.get(f"http://127.0.0.1:{http}/api/state") as r:
+        state_url = f"http://127.0.0.1:{http}/api/state"
+        async with aiohttp.ClientSession() as s, s.get(state_url) as r:
             st = await r.json()
+        out["pipelined"] = await _pipelined(mb, args.pipeline_seconds, args.batch)
+        async with aiohttp.ClientSession() as s, s.get(state_url) as r:
+            before = await r.json()
+        out["flood"] = await _flood(mb, args.flood)
+        await asyncio.sleep(1.0)
+        async with aiohttp.ClientSession() as s, s.get(state_url) as r:
+            after = await r.json()
+        out["flood"]["missed_deadlines_during"] = after["missed"] - before["missed"]
+        out["flood"]["ticks_during"] = after["ticks"] - before["ticks"]
     finally:
         proc.send_signal(signal.SIGINT)
         proc.wait(30)
@@ -160,6 +265,14 @@ async def _run(args) -> dict:
     expected = int(round(tmax / 1e-3)) + 1
     out["historian"] = {"rows": n, "expected_from_t": expected, "lost": expected - n,
                         "rows_per_s": n / max(st["t"], 1e-9), "capacity": _historian_capacity()}
+    base = out["os_baseline"]
+    floor = base["missed_fraction"] == 0
+    base_frac = max(base["missed_fraction"], 1 / max(base["ticks"], 1))
+    out["missed_deadlines_ratio"] = {"loop_fraction": out["loop"]["missed_fraction"],
+                                     "bare_loop_fraction": base["missed_fraction"],
+                                     "ratio": out["loop"]["missed_fraction"] / base_frac,
+                                     "baseline_floored_at_one_tick": floor}
+    out["hil"] = _hil(args.hil_seconds)
     return out
 
 
@@ -169,6 +282,10 @@ def main(cmdline: list[str] | None = None) -> int:
     p.add_argument("--duration", type=float, default=60.0)
     p.add_argument("--clients", type=int, default=10)
     p.add_argument("--poll-hz", type=float, default=50.0)
+    p.add_argument("--batch", type=int, default=50, help="pipelined requests per TCP segment")
+    p.add_argument("--pipeline-seconds", type=float, default=5.0)
+    p.add_argument("--flood", type=int, default=2000, help="connection attempts at once")
+    p.add_argument("--hil-seconds", type=float, default=5.0)
     args = p.parse_args(cmdline)
     print(json.dumps(asyncio.run(_run(args)), indent=2))
     return 0
