@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 import shutil
+import subprocess
 import threading
 import time
 
@@ -123,6 +124,21 @@ def need_binary(name: str):
     if path is None:
         pytest.skip(f"{name} not installed (run scripts/system-deps.sh: apt-get install {name})")
     return path
+
+
+@pytest.fixture
+def pty_pair(tmp_path):
+    """Two linked pseudo-terminals (socat); yields (server end, master end, socat process)."""
+    socat = need_binary("socat")
+    a, b = tmp_path / "server", tmp_path / "master"
+    proc = subprocess.Popen([socat, f"pty,raw,echo=0,link={a}", f"pty,raw,echo=0,link={b}"],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    try:
+        wait_for(lambda: a.exists() and b.exists(), timeout=10, what="socat ptys")
+        yield str(a), str(b), proc
+    finally:
+        proc.terminate()
+        proc.wait(10)
 
 
 def f32(x: float) -> float:

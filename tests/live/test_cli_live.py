@@ -131,3 +131,11 @@ def test_serve_registers_001_map(capsys, tmp_path):
     assert args.run(args) == 0
     text = capsys.readouterr().out
     assert "two's complement" in text and "float map" in text and "heartbeat" in text
+
+
+def test_banner_brackets_ipv6_addresses():
+    from pendulab.live.server import Endpoints
+
+    lines = Endpoints(modbus=("::1", 5041), http=("::1", 8050), rtu="/dev/ttyUSB0 19200 baud 8E1").lines()
+    assert lines[0] == "modbus tcp://[::1]:5041" and "http://[::1]:8050/" in lines[2]
+    assert lines[1] == "modbus rtu /dev/ttyUSB0 19200 baud 8E1"

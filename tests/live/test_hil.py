@@ -12,8 +12,6 @@ from pathlib import Path
 
 import pytest
 
-from .conftest import need_binary, wait_for
-
 ROOT = Path(__file__).resolve().parents[2]
 SCENARIO = ROOT / "examples" / "reaction-wheel-swingup.toml"   # encoder on theta, FD velocity
 NEAR_UP = ["initial.theta=0.1"]
@@ -47,29 +45,17 @@ def mcu(tmp_path_factory):
     return exe
 
 
-@pytest.fixture
-def link(tmp_path):
-    socat = need_binary("socat")
-    a, b = tmp_path / "mcu", tmp_path / "host"
-    proc = subprocess.Popen([socat, f"pty,raw,echo=0,link={a}", f"pty,raw,echo=0,link={b}"],
-                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    wait_for(lambda: a.exists() and b.exists(), timeout=10, what="socat ptys")
-    yield str(a), str(b), proc
-    proc.terminate()
-    proc.wait(10)
-
-
 def _start_mcu(exe, dev, *extra):
     return subprocess.Popen([str(exe), dev, *map(str, extra)], stdout=subprocess.DEVNULL,
                             stderr=subprocess.PIPE, text=True)
 
 
-def test_virtual_mcu_balances_the_twin(mcu, link):
+def test_virtual_mcu_balances_the_twin(mcu, pty_pair):
     import numpy as np
 
     from pendulab.live.hil import HILOptions, run_hil
 
-    dev, host, _ = link
+    dev, host, _ = pty_pair
     p = _start_mcu(mcu, dev)
     try:
         res = run_hil(_scenario(), HILOptions(port=host, duration=3.0, silence=1.0))
@@ -85,9 +71,9 @@ def test_virtual_mcu_balances_the_twin(mcu, link):
     assert np.all(np.abs(res.u) <= 10.06)
 
 
-def test_silent_device_trips_the_safe_state(mcu, link):
+def test_silent_device_trips_the_safe_state(mcu, pty_pair):
     """The device answers 300 frames, then stays silent: the CLI reports the safe state (exit 3)."""
-    dev, host, _ = link
+    dev, host, _ = pty_pair
     p = _start_mcu(mcu, dev, 300)
     try:
         r = subprocess.run([sys.executable, "-m", "pendulab", "hil", str(SCENARIO), "--port", host,
@@ -102,10 +88,10 @@ def test_silent_device_trips_the_safe_state(mcu, link):
     assert 0 < out["replies"] <= 300 and "Traceback" not in r.stderr
 
 
-def test_vanishing_port_puts_the_plant_in_the_safe_state(mcu, link):
+def test_vanishing_port_puts_the_plant_in_the_safe_state(mcu, pty_pair):
     from pendulab.live.hil import HILOptions, run_hil
 
-    dev, host, socat = link
+    dev, host, socat = pty_pair
     p = _start_mcu(mcu, dev)
     lines = []
     timer = threading.Timer(1.0, socat.terminate)
@@ -136,8 +122,8 @@ def test_frame_protocol_round_trip_and_resync():
         P.decode_command(b"\x00")
 
 
-def test_hil_missing_device_is_a_one_line_error(link):
-    _, host, _ = link
+def test_hil_missing_device_is_a_one_line_error(pty_pair):
+    _, host, _ = pty_pair
     r = subprocess.run([sys.executable, "-m", "pendulab", "hil", str(SCENARIO), "--port", host,
                         "--duration", "1"], capture_output=True, text=True, timeout=60)
     assert r.returncode != 0 and "HELLO_REPLY" in r.stderr and "Traceback" not in r.stderr

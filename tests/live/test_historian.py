@@ -184,3 +184,52 @@ def test_committed_samples_survive_kill_9(tmp_path):
     np.testing.assert_allclose(t, np.arange(len(t)) * 1e-3, atol=1e-9)  # no gap, no duplicate
     # lost at most the last commit interval (plus a tick and scheduling slack)
     assert t[-1] >= t_kill - commit - 0.5
+
+
+def test_audit_table_records_modbus_and_dashboard_writes(tmp_path):
+    """Writes and refusals from Modbus and the dashboard land in the historian's audit table
+    (time, peer, field, old -> new), and `pendulab history --audit` lists them."""
+    import json as _json
+
+    from pymodbus.client import ModbusTcpClient
+
+    from pendulab.live.historian import read_audit
+    from pendulab.live.loop import LiveLoop
+    from pendulab.live.registers import encode_f32
+    from pendulab.live.server import LiveServer, ServerThread
+
+    from .conftest import scenario_001
+
+    db = tmp_path / "audit.sqlite"
+    lp = LiveLoop(scenario_001())
+    with ServerThread(LiveServer(lp, modbus=("127.0.0.1", 0), http=None, historian=db,
+                                 commit_interval=0.05)) as st:
+        c = ModbusTcpClient("127.0.0.1", port=st.endpoints.modbus[1], timeout=3)
+        assert c.connect()
+        try:
+            regs = sum((encode_f32(k) for k in (-15000.5, -3000.25, -30.0)), [])
+            assert not c.write_registers(200, regs).isError()
+            assert c.write_registers(200, encode_f32(1000.0)).isError()      # unstable: refused
+            assert c.write_register(300, 1).isError()                        # read-only register
+        finally:
+            c.close()
+    rows = read_audit(db)
+    assert [(r["field"], r["ok"]) for r in rows] == [("K0", True), ("K1", True), ("K2", True),
+                                                     ("K0", False), ("register 300", False)]
+    assert rows[0]["old"] == -21401.9 and rows[0]["new"] == -15000.5 and rows[0]["source"] == "modbus"
+    assert rows[0]["peer"].startswith("127.0.0.1:") and rows[0]["wall"] > 0
+    assert "unstable" in rows[3]["reason"] and "read-only" in rows[4]["reason"]
+    from pendulab.commands import history
+
+    parser = argparse.ArgumentParser()
+    history.register(parser.add_subparsers())
+    args = parser.parse_args(["history", str(db), "--audit", "--json"])
+    import contextlib
+    import io
+
+    buf = io.StringIO()
+    with contextlib.redirect_stdout(buf):
+        assert args.run(args) == 0
+    out = _json.loads(buf.getvalue())
+    assert out["runs"][0]["audit_events"] == 5 and len(out["audit"]) == 5
+

@@ -126,21 +126,6 @@ def test_mbpoll_with_the_cdab_word_order():
 
 
 # ------------------------------------------------------------------ RTU through a pty pair
-@pytest.fixture
-def pty_pair(tmp_path):
-    """Two linked pseudo-terminals (socat); yields (server end, master end, socat process)."""
-    socat = need_binary("socat")
-    a, b = tmp_path / "server", tmp_path / "master"
-    proc = subprocess.Popen([socat, f"pty,raw,echo=0,link={a}", f"pty,raw,echo=0,link={b}"],
-                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    try:
-        wait_for(lambda: a.exists() and b.exists(), timeout=10, what="socat ptys")
-        yield str(a), str(b), proc
-    finally:
-        proc.terminate()
-        proc.wait(10)
-
-
 def test_mbpoll_rtu_master_through_a_pty_pair(pty_pair, caplog):
     from pendulab.live.loop import LiveLoop
     from pendulab.live.server import LiveServer, RtuPort, ServerThread

@@ -453,9 +453,9 @@ class ModbusFrontEnd:
     def __init__(self, loop: LiveLoop, host: str = "127.0.0.1", port: int = 5020, *,
                  options: ModbusOptions | None = None, device: ModbusDevice | None = None) -> None:
         self.options = options or ModbusOptions()
-        self.bad = device.bad if device else BadFrameLog(interval=self.options.log_interval,
-                                                         burst=self.options.log_burst)
-        self.device = device or ModbusDevice(loop, bad=self.bad)
+        self.device = device or ModbusDevice(loop, bad=BadFrameLog(interval=self.options.log_interval,
+                                                                   burst=self.options.log_burst))
+        self.bad = self.device.bad
         self.loop = loop
         self.host = host
         self.port = port
@@ -617,9 +617,9 @@ class ModbusRtuFrontEnd:
         if not 300 <= baud <= 4_000_000:
             raise ParameterError(f"baud must be 300..4000000, got {baud}")
         self.options = options or ModbusOptions()
-        self.bad = device.bad if device else BadFrameLog(interval=self.options.log_interval,
-                                                         burst=self.options.log_burst)
-        self.device = device or ModbusDevice(loop, bad=self.bad)
+        self.device = device or ModbusDevice(loop, bad=BadFrameLog(interval=self.options.log_interval,
+                                                                   burst=self.options.log_burst))
+        self.bad = self.device.bad
         self.loop = loop
         self.port = port
         self.baud = int(baud)
