@@ -183,7 +183,7 @@
     g.fillText(name + (unit ? " (" + unit + ")" : ""), L, 12);
     const tr = state.trend;
     if (tr.length < 2) return;
-    const t1 = tr[tr.length - 1].t, t0 = t1 - WINDOW;
+    const t1 = tr[tr.length - 1].t, t0 = Math.max(t1 - WINDOW, 0), span = Math.max(t1 - t0, 1e-3);
     let lo = Infinity, hi = -Infinity;
     for (const p of tr) {
       const v = get(p); if (v !== null && Number.isFinite(v)) { lo = Math.min(lo, v); hi = Math.max(hi, v); }
@@ -191,18 +191,21 @@
     if (!Number.isFinite(lo)) return;
     if (hi - lo < 1e-9) { hi += 1; lo -= 1; }
     const pad = 0.08 * (hi - lo); lo -= pad; hi += pad;
-    const X = (t) => L + (W - L - R) * (t - t0) / WINDOW, Y = (v) => H - B - (H - T - B) * (v - lo) / (hi - lo);
+    const X = (t) => L + (W - L - R) * (t - t0) / span, Y = (v) => H - B - (H - T - B) * (v - lo) / (hi - lo);
     g.strokeStyle = "#999"; g.lineWidth = 1;
     g.beginPath(); g.moveTo(L, T); g.lineTo(L, H - B); g.lineTo(W - R, H - B); g.stroke();
     g.font = "11px sans-serif"; g.fillStyle = "#555";
-    const ys = niceStep(hi - lo, 4);
-    for (let v = Math.ceil(lo / ys) * ys; v <= hi; v += ys) {
+    const ys = niceStep(hi - lo, 4), yd = Math.max(0, -Math.floor(Math.log10(ys)));
+    for (let i = Math.ceil(lo / ys); i * ys <= hi; i++) {
+      const v = i * ys;
       g.strokeStyle = "#eee"; g.beginPath(); g.moveTo(L, Y(v)); g.lineTo(W - R, Y(v)); g.stroke();
-      g.fillText(Number(v.toPrecision(6)).toString(), 4, Y(v) + 4);
+      g.fillText(v.toFixed(yd), 4, Y(v) + 4);
     }
-    for (let t = Math.ceil(t0 / 2) * 2; t <= t1; t += 2) {
+    const ts = niceStep(span, 5), td = Math.max(0, -Math.floor(Math.log10(ts)));
+    for (let i = Math.ceil(t0 / ts); i * ts <= t1; i++) {
+      const t = i * ts;
       g.strokeStyle = "#eee"; g.beginPath(); g.moveTo(X(t), T); g.lineTo(X(t), H - B); g.stroke();
-      g.fillText(t.toFixed(0), X(t) - 6, H - B + 13);
+      g.fillText(t.toFixed(td), X(t) - 6, H - B + 13);
     }
     g.fillText("t (s)", W - R - 28, H - 2);
     g.strokeStyle = color; g.lineWidth = 1.5; g.beginPath();
