@@ -63,6 +63,8 @@ def test_modbus_serial_reads_writes_and_sees_spec_exceptions(modbus_serial):
     print("MODBUS-SERIAL", json.dumps(out))
     assert out["t"] > 0 and abs(out["angle_deg"]) < 45
     assert out["write"]["ok"] and out["K"] == NEW_K and k_loop == NEW_K
+    # (FC17 is checked byte by byte in test_modbus.py: modbus-serial's reportServerID never calls
+    # back, even on the spec's 91 01 exception reply)
     codes = [out[k]["code"] for k in ("unstable", "half", "coil", "gap")]
     assert codes == [3, 2, 1, 2]
     assert out["fc6_clear"]["ok"] and out["input"]["value"] == 2
