@@ -138,9 +138,10 @@ def _print_registers(args: argparse.Namespace) -> int:
               "register per value (100 swing gain, 200+i gains, 300 deg, 301-302 rpm, 303-304 V, "
               "400-401 flags)")
     else:
-        print("i16: signed 16-bit, two's complement (mbpoll -t 4 shows it signed); gains are "
-              "integers as 001's firmware keeps them; measured values truncated toward zero, "
-              "-32768 = not available; 0-based addresses (mbpoll -0)")
+        print("i16: signed 16-bit, two's complement (mbpoll -t 4 prints 65459 (-77); write a "
+              "negative value v as 65536 + v); gains are integers as 001's firmware keeps them; "
+              "measured values truncated toward zero, -32768 = not available; 0-based addresses "
+              "(mbpoll -0)")
         print("the float map (default) carries the same quantities as float32 pairs")
     print("watchdog: in remote mode (reg 4 = 1) a heartbeat (reg 1) must arrive every "
           "watchdog_timeout; --heartbeat counter: only a changed value counts; the timer starts "

@@ -67,7 +67,9 @@ rig reads and writes pendulab unchanged.  Gains are integers, written by functio
 used by the loop as written (a gain with a fraction, e.g. an LQR design, reads back rounded to
 the nearest integer; ``|K| < 0.5`` reads 0).  Measured values are truncated toward zero, as the
 firmware's ``int graus = PositionPendRad*180/M_PI`` does; a value the plant does not have (no
-wheel) or beyond +-32767 reads -32768 / saturates.  Control block 0-7 as above, plus:
+wheel) or beyond +-32767 reads -32768 / saturates.  (mbpoll ``-t 4`` prints ``65459 (-77)``,
+the unsigned and the signed reading; it writes a negative value v given as 65536 + v.)  The
+built-in scenario's LQR gains read [-77, -22, 0].  Control block 0-7 as above, plus:
 
 =========  ===================  ======  ======  ======  =============================================
 Address    Name                 Type    Access  Unit    Meaning
