@@ -48,7 +48,7 @@ import struct
 
 import numpy as np
 
-from ..sim import layout as L
+from .. import layout as L
 from ._c import LoopSpec, _inputs
 from ._lit import ctype
 

@@ -177,9 +177,9 @@ def run_hil(scenario, opts: HILOptions, *, progress: Callable[[str], None] | Non
         the result's ``safe_state`` says what happened.)
     """
     from .. import codegen
+    from .. import layout as L
     from ..codegen import _hil as P
     from ..codegen._c import LoopSpec
-    from ..sim import layout as L
     from ..sim.engine import pack
     from ..sim.kernels import kernel_module
 
