@@ -29,10 +29,6 @@ LAYERS: list[set[str]] = [
 TOP = LAYERS[-1]
 #: downward exceptions: a leaf data module another layer documents (no further imports)
 ALLOWED = {("codegen", "pendulab.live.registers")}
-#: known violations being removed by work in progress (each must disappear, not grow)
-PENDING = {("pendulab.live.server", "pendulab.commands.serve")}  # issue 11: options dataclass
-
-
 def _modules() -> dict[str, Path]:
     out = {}
     for f in SRC.rglob("*.py"):
@@ -154,7 +150,7 @@ def test_packages_import_only_lower_layers():
         p = _package(mod)
         for dep in every:
             q = _package(dep)
-            if q == p or dep == "pendulab" or (p, dep) in ALLOWED or (mod, dep) in PENDING:
+            if q == p or dep == "pendulab" or (p, dep) in ALLOWED:
                 continue
             if p in TOP and q in TOP:
                 continue
@@ -166,7 +162,7 @@ def test_packages_import_only_lower_layers():
 def test_argparse_stays_in_the_command_layer():
     offenders = [m for m, p in MODULES.items()
                  if _package(m) not in ("commands", "cli") and "import argparse" in p.read_text()
-                 and not m.endswith("__main__") and (m, "pendulab.commands.serve") not in PENDING]
+                 and not m.endswith("__main__")]
     assert not offenders, f"argparse outside pendulab.commands: {offenders}"
 
 
