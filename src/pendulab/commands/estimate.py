@@ -4,15 +4,21 @@ from __future__ import annotations
 
 import argparse
 
+from ._records import add_csv_args
+
 EPILOG = """\
 examples:
   pendulab estimate complementary imu.csv --T 0.75 --json
   pendulab estimate kalman imu.csv --column gyro=gx --plot out/
+  pendulab estimate complementary mpu_raw.csv --column gyro=gy --gyro-unit counts --gyro-range 250 \\
+      --accel-unit counts --accel-range 2 --time-unit ms     (003's raw MPU-6050 registers)
   pendulab estimate kalman --simulate --json      (a simulated IMU on a moving cart)
 
-CSV columns (rename with --column NAME=COL): t (s), gyro (rad/s), and either theta_a (rad)
-or ax, ay, az (any common unit, 003 eq. 4.2: atan(ay / sqrt(ax² + az²))); an optional theta
-column (rad, the true angle) adds RMS errors to the report.
+CSV columns (rename with --column NAME=COL): t, gyro, and either theta_a (rad) or ax, ay, az
+(003 eq. 4.2: atan(ay / sqrt(ax² + az²))); an optional theta column (rad, the true angle) adds
+RMS errors to the report.  Units as logged: --gyro-unit rad/s, deg/s or counts (MPU-6050
+±250/500/1000/2000 °/s: 131/65.5/32.8/16.4 LSB per °/s), --accel-unit g, m/s2 or counts
+(±2/4/8/16 g: 16384/8192/4096/2048 LSB per g), --time-unit s, ms or us.
 """
 
 
@@ -26,19 +32,71 @@ def register(sub) -> None:
         epilog=EPILOG,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    p.add_argument("kind", choices=("complementary", "kalman"))
-    p.add_argument("data", nargs="?", metavar="DATA.csv")
-    p.add_argument("--column", action="append", default=[], metavar="NAME=COL")
-    p.add_argument("--simulate", action="store_true", help="use a simulated IMU on a moving cart")
-    p.add_argument("--T", type=float, default=2.0, help="complementary time constant, s")
-    p.add_argument("--rest", type=int, default=100, help="samples at rest for the bias calibration")
-    p.add_argument("--q-angle", type=float, default=1e-5, help="Kalman angle process noise, rad²/s")
-    p.add_argument("--q-bias", type=float, default=1e-8, help="Kalman bias process noise, rad²/s³")
-    p.add_argument("--r-angle", type=float, default=3e-3, help="Kalman accelerometer-angle variance, rad²")
-    p.add_argument("--seed", type=int, default=1, help="seed of --simulate")
-    p.add_argument("--plot", metavar="DIR", help="write a PNG of the estimate to DIR")
-    p.add_argument("--json", action="store_true", help="machine-readable output")
-    p.set_defaults(run=run)
+    kinds = p.add_subparsers(dest="kind", metavar="FILTER", required=True)
+    for kind, what in (("complementary", "complementary filter (003 eq. 5.2)"),
+                       ("kalman", "angle + gyro-bias Kalman filter")):
+        k = kinds.add_parser(kind, help=what, description=f"Angle from IMU samples by the {what}.",
+                             epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
+        k.add_argument("data", nargs="?", metavar="DATA.csv")
+        add_csv_args(k)
+        imu = k.add_argument_group("IMU units")
+        imu.add_argument("--gyro-unit", choices=("rad/s", "deg/s", "counts"), default="rad/s")
+        imu.add_argument("--gyro-range", type=int, choices=(250, 500, 1000, 2000), default=250,
+                         help="MPU-6050 gyro full scale, ±°/s (for counts)")
+        imu.add_argument("--accel-unit", choices=("g", "m/s2", "counts"), default="g",
+                         help="unit of ax, ay, az")
+        imu.add_argument("--accel-range", type=int, choices=(2, 4, 8, 16), default=2,
+                         help="MPU-6050 accelerometer full scale, ±g (for counts)")
+        k.add_argument("--simulate", action="store_true", help="use a simulated IMU on a moving cart")
+        k.add_argument("--rest", type=int, default=100, help="samples at rest for the bias calibration")
+        if kind == "complementary":
+            k.add_argument("--T", type=float, default=2.0, help="complementary time constant, s")
+        else:
+            k.add_argument("--q-angle", type=float, default=1e-5, help="angle process noise, rad²/s")
+            k.add_argument("--q-bias", type=float, default=1e-8, help="bias process noise, rad²/s³")
+            k.add_argument("--r-angle", type=float, default=3e-3, help="accelerometer-angle variance, rad²")
+        k.add_argument("--seed", type=int, default=1, help="seed of --simulate")
+        k.add_argument("--plot", metavar="DIR", help="write a PNG of the estimate to DIR")
+        k.add_argument("--json", action="store_true", help="machine-readable output")
+        k.set_defaults(run=run, kind=kind)
+
+
+def _read_imu(args: argparse.Namespace):
+    """(t s, gyro rad/s, accelerometer angle rad, true angle or None) from the CSV."""
+    from ..estimation import inclination_three_axis
+    from ..records import (
+        DataError,
+        accel_to_g,
+        check_time,
+        gyro_to_rad_s,
+        parse_column_map,
+        read_csv,
+        seconds,
+    )
+
+    cols = parse_column_map(args.column)
+    d = read_csv(args.data, nan=args.nan)
+    angle: tuple[str, ...]
+    if d.has("theta_a", cols):
+        angle = ("theta_a",)
+    elif all(d.has(n, cols) for n in ("ax", "ay", "az")):
+        angle = ("ax", "ay", "az")
+    else:
+        raise DataError(f"{args.data}: needs a theta_a column or ax, ay, az columns "
+                        f"(have: {', '.join(d.columns)})")
+    sig = d.signals(("t", "gyro") + angle, cols, optional=("theta",), time="t")
+    t = seconds(sig["t"], args.time_unit)
+    gyro = gyro_to_rad_s(sig["gyro"], unit=args.gyro_unit, full_scale=args.gyro_range)
+    if angle == ("theta_a",):
+        theta_a = sig["theta_a"]
+    else:
+        ax, ay, az = accel_to_g(sig["ax"], sig["ay"], sig["az"], unit=args.accel_unit,
+                                full_scale=args.accel_range)
+        theta_a = inclination_three_axis(ax, ay, az)
+    truth = sig.get("theta")
+    series: tuple = (gyro, theta_a) if truth is None else (gyro, theta_a, truth)
+    t, checked = check_time(t, *series, uneven=args.uneven)
+    return t, checked[0], checked[1], (checked[2] if truth is not None else None)
 
 
 def estimate_report(args: argparse.Namespace) -> tuple[dict, dict]:
@@ -53,9 +111,7 @@ def estimate_report(args: argparse.Namespace) -> tuple[dict, dict]:
         inclination_three_axis,
         steady_state_gain,
     )
-    from ..identify._data import DataError, check_time, parse_column_map, read_csv
 
-    cols = parse_column_map(args.column)
     truth = None
     if args.simulate:
         from ..estimation.imu import simulate_cart_imu
@@ -66,22 +122,9 @@ def estimate_report(args: argparse.Namespace) -> tuple[dict, dict]:
     else:
         if args.data is None:
             raise ParameterError("estimate needs DATA.csv or --simulate")
-        d = read_csv(args.data)
-        t, gyro = d.get("t", cols), d.get("gyro", cols)
-        if d.has("theta_a", cols):
-            theta_a = d.get("theta_a", cols)
-        elif all(d.has(n, cols) for n in ("ax", "ay", "az")):
-            theta_a = inclination_three_axis(d.get("ax", cols), d.get("ay", cols), d.get("az", cols))
-        else:
-            raise DataError(f"{args.data}: needs a theta_a column or ax, ay, az columns "
-                            f"(have: {', '.join(d.columns)})")
-        truth = d.get("theta", cols) if d.has("theta", cols) else None
+        t, gyro, theta_a, truth = _read_imu(args)
         rest = args.rest
-        sig: tuple[np.ndarray, ...] = (gyro, theta_a) if truth is None else (gyro, theta_a, truth)
-        t, sig = check_time(t, *sig, uneven="refuse")
-        gyro, theta_a = sig[0], sig[1]
-        truth = sig[2] if truth is not None else None
-    dt = float(t[1] - t[0])
+    dt = float(np.median(np.diff(t)))
     rep: dict = {"kind": args.kind, "dt": dt, "samples": int(t.size)}
     if args.kind == "complementary":
         cal = BiasCalibrator(n=rest).fit(gyro)
@@ -109,14 +152,12 @@ def estimate_report(args: argparse.Namespace) -> tuple[dict, dict]:
 def _plot(series: dict, kind: str, outdir: str) -> str:
     from pathlib import Path
 
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from matplotlib.figure import Figure
 
     out = Path(outdir)
     out.mkdir(parents=True, exist_ok=True)
-    fig, ax = plt.subplots(figsize=(8, 3.5))
+    fig = Figure(figsize=(8, 3.5), layout="constrained")
+    ax = fig.subplots()
     ax.plot(series["t"], series["theta_a"], lw=0.5, color="0.7", label="accelerometer")
     if series["truth"] is not None:
         ax.plot(series["t"], series["truth"], lw=1.0, color="k", label="true")
@@ -124,19 +165,20 @@ def _plot(series: dict, kind: str, outdir: str) -> str:
     ax.set_xlabel("t (s)")
     ax.set_ylabel("angle (rad)")
     ax.legend(loc="upper right")
-    fig.tight_layout()
     path = out / f"estimate-{kind}.png"
     fig.savefig(path, dpi=120)
-    plt.close(fig)
     return str(path)
 
 
 def run(args: argparse.Namespace) -> int:
     from ._common import emit_json
+    from ._records import report
 
-    rep, series = estimate_report(args)
+    (rep, series), warned = report(estimate_report, args)
     if args.plot:
         rep["plot"] = _plot(series, args.kind, args.plot)
+    if warned:
+        rep["warnings"] = warned
     if args.json:
         emit_json(rep)
         return 0

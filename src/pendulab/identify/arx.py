@@ -24,7 +24,7 @@ from typing import Literal
 import numpy as np
 
 from ..errors import DesignError, ParameterError
-from ._data import DataError, as_1d, check_min_samples, check_time, fit_percent
+from ..records import DataError, as_1d, check_min_samples, check_time, fit_percent
 
 __all__ = ["ARX", "OutputError", "OrderScore", "select_order", "d2c"]
 
@@ -88,6 +88,9 @@ class _LinearModel:
 class ARX(_LinearModel):
     """ARX model ``A(q) y = B(q) u(k − nk) + e`` by least squares.
 
+    The sample time is the median step of the time stamps (jitter within 25 % of it is
+    tolerated; gaps are refused: resample first, e.g. ``check_time(..., uneven="resample")``).
+
     Parameters
     ----------
     na, nb, nk : int
@@ -122,7 +125,7 @@ class ARX(_LinearModel):
         _check_orders(self.na, self.nb, self.nk)
         u = as_1d(u, "u")
         y = as_1d(y, "y")
-        t, (u, y) = check_time(t, u, y, uneven="refuse")
+        t, (u, y) = check_time(t, u, y, uneven="error")
         d = self.na + self.nb
         need = 10 * d + max(self.na, self.nk + self.nb)
         check_min_samples(y.size, need, f"ARX({self.na},{self.nb},{self.nk})")
@@ -137,7 +140,7 @@ class ARX(_LinearModel):
         self.b_ = theta[self.na:]
         self.num_q_ = np.concatenate([np.zeros(self.nk), self.b_])
         self.den_q_ = self.a_
-        self.dt_ = float(t[1] - t[0])
+        self.dt_ = float(np.median(np.diff(t)))  # jitter-proof: never t[1] − t[0]
         self.noise_var_ = V
         self.aic_ = float(res.size * math.log(max(V, 1e-300)) + 2 * d)
         self.fit_percent_ = self.score(t, u, y)
@@ -185,7 +188,7 @@ class OutputError(_LinearModel):
         _check_orders(self.nf, self.nb, self.nk)
         u = as_1d(u, "u")
         y = as_1d(y, "y")
-        t, (u, y) = check_time(t, u, y, uneven="refuse")
+        t, (u, y) = check_time(t, u, y, uneven="error")
         arx = ARX(na=self.nf, nb=self.nb, nk=self.nk).fit(t, u, y)
         z = np.zeros(self.nk)
 

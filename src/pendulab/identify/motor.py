@@ -34,7 +34,7 @@ from typing import Literal
 import numpy as np
 
 from ..errors import ParameterError
-from ._data import CsvData, DataError, DataWarning, as_1d, fit_percent, read_csv
+from ..records import CsvData, DataError, DataWarning, as_1d, fit_percent, read_csv
 
 __all__ = [
     "DCMotorIdentifier",
@@ -275,13 +275,14 @@ class DCMotorIdentifier:
                 f"column {cur_col!r} looks like mA but current_unit is {self.current_unit!r}; "
                 f"pass current_unit='mA' (CLI: --current-unit mA)"
             )
+        rows = data.signals(("voltage", "current", "speed"), mapping)  # NaN policy on whole rows
         return self.fit(
             locked_voltage=locked_voltage,
             locked_current=locked_current,
             tau_e=tau_e,
-            voltage=data.get("voltage", mapping),
-            current=data.get("current", mapping),
-            speed=data.get("speed", mapping),
+            voltage=rows["voltage"],
+            current=rows["current"],
+            speed=rows["speed"],
             tau_m=tau_m,
         )
 

@@ -10,6 +10,13 @@ damped period ``Td = 2π/ωd`` apart gives the logarithmic decrement
 
 Over ``k`` periods, ``δ = ln(y_1/y_{1+k}) / k``.  003 eq. (6.7) takes ``2π/(t2 − t1)`` (that is
 ``ωd``) for ``ωn``, and its Table 5 prints δ in place of ζ.
+
+For a pendulum, ``ζ`` and ``ωn`` mean ``Fv/J = 2 ζ ωn`` and ``w0 = ωn`` only in the small-angle
+range: the period grows with the amplitude ``A`` as ``T = 4 K(sin²(A/2)) / w0`` (+4 % at
+0.8 rad, +18 % at 1.6 rad), and Coulomb friction makes the envelope linear instead of
+exponential.  :class:`SecondOrderIdentifier` warns beyond ``small_angle`` and reports which
+envelope the peaks follow; the nonlinear free-swing fit is
+:class:`~pendulab.identify.friction.FrictionIdentifier`.
 """
 
 from __future__ import annotations
@@ -25,6 +32,8 @@ __all__ = [
     "decrement",
     "decay_extrema",
     "model_response",
+    "period_growth",
+    "envelope",
     "SecondOrderIdentifier",
 ]
 
@@ -62,6 +71,40 @@ def wn_from_wd(wd: float, zeta: float) -> float:
 
 Response = Literal["impulse", "step"]
 Method = Literal["decrement", "least-squares"]
+
+
+def period_growth(amplitude: float) -> float:
+    """Relative growth of a pendulum's period at *amplitude* (rad) over the small-swing period,
+    ``2 K(sin²(A/2)) / π − 1``."""
+    from scipy.special import ellipk
+
+    return float(2.0 * ellipk(math.sin(amplitude / 2.0) ** 2) / math.pi - 1.0)
+
+
+def envelope(te, ee) -> dict:
+    """Which envelope the decay peaks follow: exponential (viscous damping: ``ln|peak|`` linear
+    in time) or linear (Coulomb friction: ``|peak|`` linear in time).
+
+    Returns ``{"exponential_rms", "linear_rms", "fits"}`` with each envelope's RMS misfit
+    relative to the mean peak, and the verdict (one misfit 1.5× below the other, else both).
+    """
+    import numpy as np
+
+    te = np.asarray(te, dtype=float)
+    a = np.abs(np.asarray(ee, dtype=float))
+    if a.size < 4:
+        return {"exponential_rms": None, "linear_rms": None, "fits": "too few peaks to tell"}
+    ce = np.polyfit(te, np.log(a), 1, w=a)
+    cl = np.polyfit(te, a, 1)
+    r_exp = float(np.sqrt(np.mean((a - np.exp(np.polyval(ce, te))) ** 2)) / a.mean())
+    r_lin = float(np.sqrt(np.mean((a - np.polyval(cl, te)) ** 2)) / a.mean())
+    if r_exp * 1.5 < r_lin:
+        fits = "exponential (viscous damping)"
+    elif r_lin * 1.5 < r_exp:
+        fits = "linear (Coulomb friction)"
+    else:
+        fits = "neither clearly: viscous and Coulomb (or drag) together; fit the nonlinear model"
+    return {"exponential_rms": r_exp, "linear_rms": r_lin, "fits": fits}
 
 
 def model_response(t, *, gain: float, zeta: float, wn: float, response: Response = "impulse",
@@ -153,16 +196,35 @@ class SecondOrderIdentifier:
         fit of ``ln|peak|`` against the half-period index) and ``ωd`` from the peak times, then
         ``ζ`` from δ and ``ωn = ωd/sqrt(1 − ζ²)`` — *not* 003 eq. (6.7).  ``"least-squares"``:
         start from the decrement estimate and fit the whole response with
-        :func:`scipy.optimize.least_squares`.
+        :func:`scipy.optimize.least_squares`; for an impulse (a free decay) the model is
+        ``offset + e^(−ζ ωn t) (B cos ωd t + C sin ωd t)``, with a phase, so a record that
+        starts mid-swing fits (``gain`` is then ``C ωd / (ωn² amplitude)``).
     amplitude : float
         Impulse area or step height of the input (gain is per unit input).
     min_periods : float
         Refuse a decay that shows fewer damped periods than this.
+    angle_unit : {"rad", "deg"} or None
+        Unit of ``y`` when it is a pendulum angle (measured from its rest position): a decay
+        larger than *small_angle* rad warns that the linear model's ``ωn`` is biased.  ``None``:
+        ``y`` is not an angle.
+    small_angle : float
+        Largest amplitude of the small-angle range, rad.
+    uneven : {"error", "resample", "keep"}
+        Time stamps with gaps (missing rows): refuse, resample, or keep (the model is evaluated
+        on the real stamps either way; jitter is always tolerated).
 
     Attributes
     ----------
     zeta_, wn_, wd_, gain_, delta_ : float
         Damping ratio, natural and damped frequencies (rad/s), static gain, decrement per period.
+    Fv_over_J_ : float
+        ``2 ζ ωn`` (1/s): the viscous term of a pendulum (small angles).
+    amplitude_ : float
+        Largest peak measured from the final value (unit of ``y``).
+    envelope_ : dict
+        :func:`envelope` of the peaks: exponential (viscous) or linear (Coulomb).
+    offset_, phase_ : float
+        Least-squares impulse model: offset (unit of ``y``) and phase (rad) of the decay.
     periods_ : float
         Number of damped periods used by the decrement.
     final_ : float
@@ -172,15 +234,21 @@ class SecondOrderIdentifier:
     """
 
     def __init__(self, *, response: Response = "impulse", method: Method = "least-squares",
-                 amplitude: float = 1.0, min_periods: float = 1.5) -> None:
+                 amplitude: float = 1.0, min_periods: float = 1.5,
+                 angle_unit: Literal["rad", "deg"] | None = "rad", small_angle: float = 0.3,
+                 uneven: Literal["error", "resample", "keep"] = "error") -> None:
         self.response = response
         self.method = method
         self.amplitude = amplitude
         self.min_periods = min_periods
+        self.angle_unit = angle_unit
+        self.small_angle = small_angle
+        self.uneven = uneven
 
     def __repr__(self) -> str:
         return (f"SecondOrderIdentifier(response={self.response!r}, method={self.method!r}, "
-                f"amplitude={self.amplitude!r}, min_periods={self.min_periods!r})")
+                f"amplitude={self.amplitude!r}, min_periods={self.min_periods!r}, "
+                f"angle_unit={self.angle_unit!r})")
 
     def fit(self, t, y) -> SecondOrderIdentifier:
         """Identify the model from samples ``y`` at times ``t`` (s).
@@ -192,7 +260,7 @@ class SecondOrderIdentifier:
         """
         import numpy as np
 
-        from ._data import DataError, as_1d, check_clipping, check_min_samples, check_time
+        from ..records import DataError, DataWarning, as_1d, check_clipping, check_min_samples, check_time
 
         if self.response not in ("impulse", "step"):
             raise ParameterError(f"response must be 'impulse' or 'step', got {self.response!r}")
@@ -200,8 +268,10 @@ class SecondOrderIdentifier:
             raise ParameterError(f"method must be 'decrement' or 'least-squares', got {self.method!r}")
         if not (math.isfinite(self.amplitude) and self.amplitude != 0):
             raise ParameterError(f"amplitude must be a non-zero number, got {self.amplitude}")
+        if self.angle_unit not in ("rad", "deg", None):
+            raise ParameterError(f"angle_unit must be 'rad', 'deg' or None, got {self.angle_unit!r}")
         y = as_1d(y, "y")
-        t, (y,) = check_time(t, y, uneven="refuse")
+        t, (y,) = check_time(t, y, uneven=self.uneven)
         check_min_samples(t.size, 20, "a second-order fit")
         check_clipping(y, "y")
         tt = t - t[0]
@@ -234,20 +304,67 @@ class SecondOrderIdentifier:
             gain = float(basis @ y / (basis @ basis))
         self.delta_ = float(delta)
         self.periods_ = n_half / 2.0
+        self.amplitude_ = float(np.max(np.abs(ee)))
+        self.envelope_ = envelope(te, ee)
+        if self.angle_unit is not None:
+            a_rad = math.radians(self.amplitude_) if self.angle_unit == "deg" else self.amplitude_
+            if a_rad > 3.0:
+                import warnings
+
+                warnings.warn(
+                    f"y swings {a_rad:.3g} rad from its final value, beyond ±3 rad: not a free "
+                    f"pendulum in rad; if y is an angle in degrees pass angle_unit='deg', if it is "
+                    f"not an angle pass angle_unit=None", DataWarning, stacklevel=2)
+            elif a_rad > self.small_angle:
+                import warnings
+
+                warnings.warn(
+                    f"the decay's amplitude {a_rad:.3g} rad is beyond the small-angle range "
+                    f"({self.small_angle:g} rad): a pendulum's period grows with amplitude "
+                    f"(+{100 * period_growth(a_rad):.1f} % at {a_rad:.3g} rad), so wn of this "
+                    f"linear model is biased low; the nonlinear free-swing fit "
+                    f"(pendulab.identify.friction.FrictionIdentifier) models the pendulum itself",
+                    DataWarning, stacklevel=2)
+        self._coef: tuple[float, float, float] | None = None
         if self.method == "least-squares":
             from scipy.optimize import least_squares
 
-            def resid(p):
-                return y0 + model_response(tt, gain=p[0], zeta=p[1], wn=p[2],
-                                           response=self.response, amplitude=self.amplitude) - y
+            if self.response == "impulse":
+                # free decay with a phase and an offset: linear in (offset, B, C) given (ζ, ωn)
+                def basis(p):
+                    z, w = p
+                    env = np.exp(-z * w * tt)
+                    wdp = w * math.sqrt(max(1.0 - z * z, 1e-12))
+                    return np.column_stack([np.ones_like(tt), env * np.cos(wdp * tt),
+                                            env * np.sin(wdp * tt)])
 
-            sol = least_squares(resid, [gain, zeta, wn], x_scale=[abs(gain) or 1.0, 0.1, wn],
-                                bounds=([-np.inf, 0.0, 0.0], [np.inf, 0.999, np.inf]))
-            gain, zeta, wn = (float(v) for v in sol.x)
+                def resid(p):
+                    B = basis(p)
+                    c, *_ = np.linalg.lstsq(B, y, rcond=None)
+                    return B @ c - y
+
+                sol = least_squares(resid, [zeta, wn], x_scale=[0.1, wn],
+                                    bounds=([0.0, 0.0], [0.999, np.inf]))
+                zeta, wn = (float(v) for v in sol.x)
+                coef, *_ = np.linalg.lstsq(basis(sol.x), y, rcond=None)
+                self._coef = (float(coef[0]), float(coef[1]), float(coef[2]))
+                wd_ls = wn * math.sqrt(1.0 - zeta**2)
+                gain = self._coef[2] * wd_ls / (wn**2 * self.amplitude)
+            else:
+                def resid(p):
+                    return y0 + model_response(tt, gain=p[0], zeta=p[1], wn=p[2],
+                                               response=self.response, amplitude=self.amplitude) - y
+
+                sol = least_squares(resid, [gain, zeta, wn], x_scale=[abs(gain) or 1.0, 0.1, wn],
+                                    bounds=([-np.inf, 0.0, 0.0], [np.inf, 0.999, np.inf]))
+                gain, zeta, wn = (float(v) for v in sol.x)
         self.gain_ = float(gain)
         self.zeta_ = float(zeta)
         self.wn_ = float(wn)
         self.wd_ = float(wn * math.sqrt(1.0 - zeta**2))
+        self.Fv_over_J_ = 2.0 * self.zeta_ * self.wn_
+        self.offset_ = self._coef[0] if self._coef else 0.0
+        self.phase_ = math.atan2(self._coef[1], self._coef[2]) if self._coef else 0.0
         self.final_ = y0 + self.gain_ * self.amplitude if self.response == "step" else 0.0
         self.t0_ = float(t[0])
         self.fit_percent_ = self.score(t, y + 0.0)
@@ -258,13 +375,17 @@ class SecondOrderIdentifier:
         import numpy as np
 
         tt = np.asarray(t, dtype=float) - self.t0_
+        if self._coef is not None:
+            off, B, C = self._coef
+            env = np.exp(-self.zeta_ * self.wn_ * tt)
+            return off + env * (B * np.cos(self.wd_ * tt) + C * np.sin(self.wd_ * tt))
         y0 = self.final_ - self.gain_ * self.amplitude if self.response == "step" else 0.0
         return y0 + model_response(tt, gain=self.gain_, zeta=self.zeta_, wn=self.wn_,
                                    response=self.response, amplitude=self.amplitude)
 
     def score(self, t, y) -> float:
         """Fit percent ``100 (1 − NRMSE)`` of the model on ``(t, y)``."""
-        from ._data import fit_percent
+        from ..records import fit_percent
 
         return fit_percent(y, self.predict(t))
 
