@@ -73,7 +73,7 @@ TimeUnit = Literal["s", "ms", "us"]
 AngleUnit = Literal["rad", "deg"]
 AngleReference = Literal["upright", "down"]
 GyroUnit = Literal["rad/s", "deg/s", "counts"]
-AccelUnit = Literal["g", "m/s2", "counts"]
+AccelUnit = Literal["auto", "g", "m/s2", "counts"]
 
 _TIME_SCALE: dict[str, float] = {"s": 1.0, "ms": 1e-3, "us": 1e-6}
 
@@ -669,7 +669,7 @@ def gyro_to_rad_s(x, *, unit: GyroUnit = "rad/s", full_scale: int = 250,
     return np.deg2rad(a / lsb)
 
 
-def accel_to_g(ax, ay, az, *, unit: AccelUnit = "g", full_scale: int = 2
+def accel_to_g(ax, ay, az, *, unit: AccelUnit = "auto", full_scale: int = 2
                ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Accelerometer axes as logged (g, m/s², or raw MPU-6050 counts) in g.
 
@@ -677,33 +677,43 @@ def accel_to_g(ax, ay, az, *, unit: AccelUnit = "g", full_scale: int = 2
     ----------
     ax, ay, az : array_like
         The logged axes.
-    unit : {"g", "m/s2", "counts"}
-        Their unit; counts are divided by the sensitivity of *full_scale*.
+    unit : {"auto", "g", "m/s2", "counts"}
+        Their unit; counts are divided by the sensitivity of *full_scale*.  ``"auto"`` takes the
+        unit whose 1 g is nearest the median magnitude (g, m/s², or the counts of a range) and
+        says so with a :class:`DataWarning` unless it is g; the inclination only needs the
+        axes' ratios, so an unrecognized scale is used as it is (with a warning).
     full_scale : {2, 4, 8, 16}
         MPU-6050 accelerometer range, ±g (16384, 8192, 4096, 2048 LSB per g).
 
     Raises
     ------
     DataError
-        When the median magnitude after conversion is far from 1 g (a unit mistake: the
-        message names the unit that gives about 1 g).
+        With an explicit *unit*, when the median magnitude after conversion is far from 1 g
+        (a unit mistake: the message names the unit that gives about 1 g).
     """
-    _check_choice("accel_unit", unit, ("g", "m/s2", "counts"))
+    _check_choice("accel_unit", unit, ("auto", "g", "m/s2", "counts"))
     lsb = _full_scale("accel_range", full_scale, ACCEL_LSB_PER_G, "±g")
+    raw = tuple(as_1d(v, n) for v, n in ((ax, "ax"), (ay, "ay"), (az, "az")))
+    mag = float(np.median(np.sqrt(raw[0] ** 2 + raw[1] ** 2 + raw[2] ** 2)))
+    guesses = [("g", 1.0, None), ("m/s2", G0, None)] + [("counts", v, k) for k, v in ACCEL_LSB_PER_G.items()]
+    best = min(guesses, key=lambda g: abs(math.log(mag / g[1]))) if mag > 0 else guesses[0]
+    if unit == "auto":
+        if mag > 0 and abs(math.log(mag / best[1])) > math.log(1.5):
+            warnings.warn(f"the accelerometer's median magnitude {mag:.4g} matches no unit (g, m/s², "
+                          f"MPU-6050 counts): only the axes' ratios are used", DataWarning, stacklevel=2)
+            return raw  # type: ignore[return-value]
+        if best[0] != "g":
+            what = "m/s²" if best[0] == "m/s2" else f"MPU-6050 counts at ±{best[2]} g"
+            warnings.warn(f"the accelerometer reads {mag:.4g} at its median: taken as {what}",
+                          DataWarning, stacklevel=2)
+        return tuple(a / best[1] for a in raw)  # type: ignore[return-value]
     scale = {"g": 1.0, "m/s2": 1.0 / G0, "counts": 1.0 / lsb}[unit]
-    axes = tuple(as_1d(v, n) * scale for v, n in ((ax, "ax"), (ay, "ay"), (az, "az")))
-    mag = float(np.median(np.sqrt(axes[0] ** 2 + axes[1] ** 2 + axes[2] ** 2)))
-    if mag > 0 and not 0.5 < mag < 2.0:
-        raw = mag / scale
-        guesses = [("g", 1.0), ("m/s2", G0)] + [("counts", v) for v in ACCEL_LSB_PER_G.values()]
-        best = min(guesses, key=lambda g: abs(math.log(raw / g[1])))
-        hint = f"accel_unit='{best[0]}'"
-        if best[0] == "counts":
-            fs = next(k for k, v in ACCEL_LSB_PER_G.items() if v == best[1])
-            hint += f" with accel_range={fs}"
-        raise DataError(f"the accelerometer magnitude is {mag:.4g} g at rest and in motion (median), "
-                        f"not about 1 g: the unit looks wrong; pass {hint}")
-    return axes  # type: ignore[return-value]
+    g_mag = mag * scale
+    if g_mag > 0 and not 0.5 < g_mag < 2.0:
+        hint = f"accel_unit='{best[0]}'" + (f" with accel_range={best[2]}" if best[0] == "counts" else "")
+        raise DataError(f"the accelerometer's median magnitude is {g_mag:.4g} g, not about 1 g: the "
+                        f"unit looks wrong; pass {hint}")
+    return tuple(a * scale for a in raw)  # type: ignore[return-value]
 
 
 # --------------------------------------------------------------------------------------------

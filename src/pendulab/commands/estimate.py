@@ -18,7 +18,7 @@ CSV columns (rename with --column NAME=COL): t, gyro, and either theta_a (rad) o
 (003 eq. 4.2: atan(ay / sqrt(ax² + az²))); an optional theta column (rad, the true angle) adds
 RMS errors to the report.  Units as logged: --gyro-unit rad/s, deg/s or counts (MPU-6050
 ±250/500/1000/2000 °/s: 131/65.5/32.8/16.4 LSB per °/s), --accel-unit g, m/s2 or counts
-(±2/4/8/16 g: 16384/8192/4096/2048 LSB per g), --time-unit s, ms or us.
+(±2/4/8/16 g: 16384/8192/4096/2048 LSB per g) or auto, --time-unit s, ms or us.
 """
 
 
@@ -43,8 +43,8 @@ def register(sub) -> None:
         imu.add_argument("--gyro-unit", choices=("rad/s", "deg/s", "counts"), default="rad/s")
         imu.add_argument("--gyro-range", type=int, choices=(250, 500, 1000, 2000), default=250,
                          help="MPU-6050 gyro full scale, ±°/s (for counts)")
-        imu.add_argument("--accel-unit", choices=("g", "m/s2", "counts"), default="g",
-                         help="unit of ax, ay, az")
+        imu.add_argument("--accel-unit", choices=("auto", "g", "m/s2", "counts"), default="auto",
+                         help="unit of ax, ay, az (auto: recognized from the 1 g magnitude)")
         imu.add_argument("--accel-range", type=int, choices=(2, 4, 8, 16), default=2,
                          help="MPU-6050 accelerometer full scale, ±g (for counts)")
         k.add_argument("--simulate", action="store_true", help="use a simulated IMU on a moving cart")

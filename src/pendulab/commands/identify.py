@@ -135,7 +135,7 @@ def _series(args, path: str, names: tuple[str, ...], optional: tuple[str, ...] =
     data = read_csv(path, nan=args.nan)
     sig = data.signals(names, parse_column_map(args.column), optional=optional, time="t")
     if "t" in sig:
-        sig["t"] = seconds(sig["t"], args.time_unit)
+        sig["t"] = seconds(sig["t"], args.time_unit, name=f"{path}: t")
     return sig
 
 
@@ -152,6 +152,10 @@ def _motor(args) -> dict:
 
     cols = parse_column_map(args.column)
     if args.table5:
+        if args.data is not None:
+            from ..errors import ParameterError
+
+            raise ParameterError(f"identify motor: give DATA.csv or --table5, not both (got {args.data!r})")
         data = load_table5()
         opts = dict(TABLE5_TESTS)
         ident = DCMotorIdentifier(r_shunt=opts.pop("r_shunt"), current_unit="mA")
