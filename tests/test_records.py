@@ -139,7 +139,8 @@ def test_mpu6050_presets_and_unit_mistakes(rng):
     dps = np.rad2deg(rate)
     for fs, lsb in GYRO_LSB_PER_DPS.items():
         counts = np.round(dps * lsb)
-        assert np.allclose(gyro_to_rad_s(counts, unit="counts", full_scale=fs), rate, atol=np.radians(0.5 / lsb))
+        got = gyro_to_rad_s(counts, unit="counts", full_scale=fs)
+        assert np.allclose(got, rate, atol=np.radians(0.5 / lsb))
     assert np.allclose(gyro_to_rad_s(dps, unit="deg/s"), rate)
     with pytest.raises(DataError, match="looks like raw counts; pass gyro_unit='counts'"):
         gyro_to_rad_s(np.round(dps * 131), unit="rad/s")

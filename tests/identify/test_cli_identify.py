@@ -159,7 +159,8 @@ def test_empty_cells_are_missing_values_with_a_policy(rig_files, tmp_path, capsy
         out = capsys.readouterr()
         d = json.loads(out.out)
         assert d["w0"] == pytest.approx(TRUTH["w0"], rel=1e-3)
-        assert out.err.count("warning:") == 1 and f"{'dropped' if policy == 'drop' else 'interpolated'} 1 rows" in out.err
+        done = "dropped" if policy == "drop" else "interpolated"
+        assert out.err.count("warning:") == 1 and f"{done} 1 rows" in out.err
 
 
 def test_decay_reports_fv_over_j_envelope_and_warns_once_beyond_small_angles(rig_files, capsys):
