@@ -62,3 +62,15 @@ def test_d2c_inverts_zoh():
 def test_d2c_refuses_negative_real_pole():
     with pytest.raises(DesignError, match="no real"):
         d2c(control.tf([1.0], [1.0, 0.5], 0.1))
+
+
+def test_sample_time_is_the_median_step_not_the_first(rng):
+    t, u, y, _ = _data(rng, equation_noise=1e-3)
+    t2 = t + 5e-4 * rng.standard_normal(t.size)  # 1 % clock jitter
+    t2[1] += 0.15 * DT  # and the first step 15 % long
+    a = ARX(na=2, nb=2, nk=1).fit(t, u, y)
+    b = ARX(na=2, nb=2, nk=1).fit(t2, u, y)
+    assert b.dt_ == pytest.approx(DT, rel=1e-3)
+    assert np.allclose(b.a_, a.a_) and np.allclose(b.b_, a.b_)
+    assert np.sort_complex(control.poles(b.to_continuous())) == pytest.approx(
+        np.sort_complex(control.poles(a.to_continuous())), rel=1e-3)

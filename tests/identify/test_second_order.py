@@ -70,3 +70,48 @@ def test_clipped_signal_warns(rng):
     t, y = _response(rng, "impulse")
     with pytest.warns(UserWarning, match="saturated or clipped"):
         SecondOrderIdentifier().fit(t, np.clip(y, -10, 0.8 * y.max()))
+
+
+def test_least_squares_decay_fits_a_record_that_starts_mid_swing(rng):
+    # a free decay recorded from mid-swing, about an offset: phase and offset are in the model
+    t = np.arange(0, 8, 0.005)
+    zeta, wn = 0.05, 4.0
+    wd = wn * math.sqrt(1 - zeta**2)
+    y = 0.02 + 0.25 * np.exp(-zeta * wn * t) * np.cos(wd * t + 1.1) + 0.002 * rng.standard_normal(t.size)
+    s = SecondOrderIdentifier(response="impulse", method="least-squares").fit(t, y)
+    assert s.zeta_ == pytest.approx(zeta, rel=0.01) and s.wn_ == pytest.approx(wn, rel=1e-3)
+    assert s.offset_ == pytest.approx(0.02, abs=1e-3)
+    assert s.Fv_over_J_ == pytest.approx(2 * zeta * wn, rel=0.01)
+    assert s.fit_percent_ > 95
+
+
+def test_envelope_tells_viscous_from_coulomb(rng):
+    from pendulab.identify.friction import simulate_swing
+
+    t = np.arange(0, 12, 0.002)
+    visc, _ = simulate_swing(t, theta0=math.pi + 0.25, w0=5.0, Fv_over_J=0.15)
+    coul, _ = simulate_swing(t, theta0=math.pi + 0.25, w0=5.0, Fc_over_J=0.15)
+    for th, word in ((visc, "exponential"), (coul, "linear")):
+        y = th - math.pi + 1e-4 * rng.standard_normal(t.size)
+        s = SecondOrderIdentifier(response="impulse", method="decrement").fit(t, y)
+        assert s.envelope_["fits"].startswith(word), s.envelope_
+
+
+def test_large_swing_warns_that_the_linear_wn_is_biased(rng):
+    from pendulab.identify.friction import simulate_swing
+
+    t = np.arange(0, 10, 0.002)
+    th, _ = simulate_swing(t, theta0=math.pi - 1.6, w0=6.5, Fv_over_J=0.05)
+    y = th - math.pi + 1e-3 * rng.standard_normal(t.size)
+    with pytest.warns(UserWarning, match=r"beyond the small-angle range \(0.3 rad\).*\+1[78]\.\d % at 1.5"):
+        s = SecondOrderIdentifier(response="impulse", method="decrement").fit(t, y)
+    assert s.wn_ < 0.97 * 6.5  # what the warning is about
+
+
+def test_one_jittered_stamp_changes_nothing_beyond_noise(rng):
+    t, y = _response(rng, "impulse")
+    a = SecondOrderIdentifier(response="impulse", method="least-squares").fit(t, y)
+    t2 = t.copy()
+    t2[1] += 4e-6  # one stamp 4 µs late
+    b = SecondOrderIdentifier(response="impulse", method="least-squares").fit(t2, y)
+    assert b.zeta_ == pytest.approx(a.zeta_, rel=1e-4) and b.wn_ == pytest.approx(a.wn_, rel=1e-5)

@@ -31,6 +31,7 @@ __all__ = [
     "wn_from_wd",
     "decrement",
     "decay_extrema",
+    "decay_centre",
     "model_response",
     "period_growth",
     "envelope",
@@ -123,6 +124,33 @@ def model_response(t, *, gain: float, zeta: float, wn: float, response: Response
     else:
         y = gain * (1.0 - env * (np.cos(wd * t) + zeta / math.sqrt(1.0 - zeta**2) * np.sin(wd * t)))
     return amplitude * y
+
+
+def decay_centre(y) -> float:
+    """Centre a decaying oscillation swings about: the mean of the midpoints of consecutive
+    extrema (their alternating bias from the decay cancels), prominent ones only."""
+    import numpy as np
+    from scipy.signal import find_peaks
+
+    y = np.asarray(y, dtype=float)
+    prom = 0.05 * float(np.ptp(y))
+    hi, _ = find_peaks(y, prominence=prom)
+    lo, _ = find_peaks(-y, prominence=prom)
+    kind = np.concatenate([np.ones(hi.size), -np.ones(lo.size)])
+    idx = np.concatenate([hi, lo])
+    order = np.argsort(idx)
+    v: list[float] = []
+    last = 0.0
+    for i, k in zip(idx[order], kind[order], strict=True):  # alternate: a plateau split in two
+        if k == last:  # by an encoder step counts once, at its extreme
+            v[-1] = max(v[-1], y[i]) if k > 0 else min(v[-1], y[i])
+            continue
+        v.append(float(y[i]))
+        last = k
+    if len(v) < 3:
+        return float(np.median(y))
+    a = np.asarray(v)
+    return float(np.mean(0.5 * (a[1:] + a[:-1])))
 
 
 def decay_extrema(t, y, *, final: float = 0.0):
@@ -278,7 +306,10 @@ class SecondOrderIdentifier:
         y0 = float(y[0]) if self.response == "step" else 0.0
         n_tail = max(5, t.size // 10)
         final = float(np.median(y[-n_tail:])) if self.response == "step" else 0.0
-        te, ee = decay_extrema(tt, y, final=final)
+        # peaks of a free decay are measured from its centre (0 for a true impulse response,
+        # an encoder's offset for a pendulum)
+        centre = final if self.response == "step" else decay_centre(y)
+        te, ee = decay_extrema(tt, y, final=centre)
         n_half = te.size - 1
         if n_half < 2 * self.min_periods:
             raise DataError(
