@@ -1040,7 +1040,7 @@ class FrictionIdentifier:
         ax1.plot(t, rec.to_measured(sim), lw=0.8, label=f"{law_name(self.law_)} from the record's start")
         ax1.set_ylabel(f"angle ({unit}, {ref})")
         ax1.set_title(f"{rec.name}: fit {fr.fit_percent:.2f} %")
-        ax1.legend(loc="upper right")
+        ax1.legend(loc="upper right", fontsize="small")
         scale = math.degrees(1.0) if rec.unit == "deg" else 1.0
         ax2.plot(t, scale * (rec.theta - sim), lw=0.6)
         ax2.set_ylabel(f"residual ({unit})")
