@@ -284,8 +284,9 @@ def read_csv(path: str | Path, *, nan: NanPolicy = "error") -> CsvData:
     DataError
         If the file is missing, empty, or has a row with more fields than the header.
     """
-    import pandas as pd
+    from .errors import require
 
+    pd = require("pandas", what="reading CSV records", extra="sim")
     _check_choice("nan", nan, ("error", "drop", "interpolate"))
     p = Path(path)
     if not p.is_file():

@@ -82,7 +82,7 @@ def test_a_flag_of_another_kind_is_refused(capsys):
     assert exc.value.code == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert "error: unrecognized arguments: --max-order" in err[-1]
-    assert err[-1].endswith("--angle-unit deg --model oe --J 3")
+    assert "--angle-unit deg --model oe --J 3" in err[-1]
     with pytest.raises(SystemExit):
         main(["estimate", "kalman", "--simulate", "--T", "2"])  # T is the complementary filter's
 

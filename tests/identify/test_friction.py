@@ -307,3 +307,15 @@ def test_plot_has_units_on_every_axis(suite):
     assert ax2.get_ylabel() == "residual (deg)" and ax2.get_xlabel() == "t (s)"
     fig = f.plot_record(0, validation=True)
     assert "held-out" in fig.axes[0].get_title()
+
+
+def test_velocity_column_starts_the_fit_and_score_matches_the_report(rng):
+    t, y, (th0, om0) = record(rng, amplitude=1.3, duration=6.0)
+    om = np.gradient(reference_swing(t, th0, om0, **TRUTH), t) + 0.02 * rng.standard_normal(t.size)
+    f = FrictionIdentifier().fit(t, y, omega=om)
+    r = f.records_[0]
+    assert "from the velocity column" in r.start
+    assert abs(r.omega0 - om0) < 5e-3
+    assert f.score(t, y, om) == pytest.approx(r.fit_percent, abs=1e-9)
+    sim = f.predict(t, theta0=r.theta0, omega0=r.omega0)
+    assert fit_percent(y, sim) == pytest.approx(r.fit_percent, abs=1e-9)
