@@ -14,6 +14,7 @@ SRC = Path(__file__).parents[1] / "src" / "pendulab"
 LAYERS: list[set[str]] = [
     {"errors"},
     {"layout", "_jit", "_arrays", "lti"},
+    {"records"},
     {"plants"},
     {"analysis"},
     {"controllers", "estimation"},
