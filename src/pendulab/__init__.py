@@ -77,6 +77,8 @@ _EXPORTS: dict[str, tuple[str, str]] = {
     # identification
     "SecondOrderIdentifier": ("pendulab.identify.second_order", "SecondOrderIdentifier"),
     "DCMotorIdentifier": ("pendulab.identify.motor", "DCMotorIdentifier"),
+    "FrictionIdentifier": ("pendulab.identify.friction", "FrictionIdentifier"),
+    "read_record": ("pendulab.records", "read_csv"),
     # code generation
     "generate_code": ("pendulab.codegen", "generate_loop"),
 }

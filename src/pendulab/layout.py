@@ -45,6 +45,9 @@ IMU_G = 29  # gravity used by the IMU model
 IMU_BIAS_COMP = 30  # gyro bias the estimator subtracts (calibration)
 N_DIST = 31  # number of disturbance rows
 U_SIGN_ERR = 32  # unused slot kept for layout stability
+DRIFT_IDX = 33  # state index of the base rate watched for a runaway (-1: none)
+TAIL_K = 34  # first control step of the run's last quarter (the "at rest" window)
+TAIL_MID_K = 35  # first control step of its last eighth (drift: the two eighths compared)
 CFG_SIZE = 40
 
 # --- sensors: int64 per state mode + float64 per state parameters --------------------------
@@ -175,6 +178,15 @@ M_FELL_T = 5  # time the angle limit was crossed, -1 if never
 M_NONFINITE_T = 6  # time the state became non-finite, -1 if never
 M_STEPS = 7  # control steps done
 M_FINAL_ABS = 8  # |angle - ref| at the end
-M_SETTLE_T = 9  # last time |angle - ref| was above 2 % of the initial error (settling)
+M_SETTLE_T = 9  # last time |angle - ref| was above 2 % of its peak so far (settling)
 M_UPRIGHT_T = 10  # first time the supervisor switched to the stabilizer (-1: never)
-M_SIZE = 12
+M_DU = 11  # sum of |u(k) - u(k-1)| of the applied input over the run
+M_TAIL_N = 12  # samples in the last quarter
+M_TAIL_SAT = 13  # saturated samples in the last quarter
+M_TAIL_DU = 14  # sum of |u(k) - u(k-1)| over the last quarter
+M_DRIFT_A = 15  # sum of the base rate over the second-to-last eighth
+M_DRIFT_B = 16  # ... and over the last eighth
+M_DRIFT_NA = 17  # samples in each of those windows
+M_DRIFT_NB = 18
+M_UABS_MAX = 19  # max |applied input|
+M_SIZE = 20

@@ -89,6 +89,9 @@ class Plant:
     default_equilibrium: ClassVar[str] = "upright"
     #: the pendulum angle and its rate (metrics, swing-up, falls)
     swing_angle: ClassVar[tuple[str, str]] = ("theta", "theta_dot")
+    #: the base's rate (cart speed, wheel speed, arm rate): a run whose pendulum holds while this
+    #: keeps running away does not "hold" (None: nothing to watch)
+    drift_rate: ClassVar[str | None] = None
     #: does the input's effect on the pendulum scale with cos(angle)? (swing-up energy law)
     swing_uses_cos: ClassVar[bool] = True
     #: preset whose values are used when no parameters are given (None: dataclass defaults)

@@ -126,6 +126,7 @@ class Furuta(Plant):
         "tau": Signal("tau", "N·m", "torque on the arm"),
     }
     measured = ("theta", "alpha")
+    drift_rate = "theta_dot"  # the base rate watched by the run verdict (a runaway base)
     equilibria = (
         Equilibrium("upright", {"alpha": 0.0}, "pendulum up (unstable)"),
         Equilibrium("down", {"alpha": math.pi}, "pendulum hanging (stable)"),

@@ -143,6 +143,7 @@ class ReactionWheel(Plant):
         "V": Signal("V", "V", "motor voltage"),
     }
     measured = ("theta", "phi_dot")
+    drift_rate = "phi_dot"  # the base rate watched by the run verdict (a runaway base)
     equilibria = (
         Equilibrium("upright", {"theta": 0.0}, "pendulum up (unstable)"),
         Equilibrium("down", {"theta": math.pi}, "pendulum hanging (stable)"),

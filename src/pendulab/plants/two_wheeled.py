@@ -155,6 +155,7 @@ class TwoWheeled(Plant):
         "V": Signal("V", "V", "motor voltage"),
     }
     measured = ("theta", "theta_dot", "phi")
+    drift_rate = "phi_dot"  # the base rate watched by the run verdict (a runaway base)
     equilibria = (Equilibrium("upright", {"theta": 0.0}, "body up (unstable)"),)
 
     def energy_constants(self) -> tuple[float, float]:

@@ -302,7 +302,8 @@ class SimResult:
         0 stabilizer, 1 swing-up.
     metrics : dict
         ``iae, ise, max_abs_angle, control_energy, saturation_fraction, fell_at, nonfinite_at,
-        settling_time, final_abs_angle, caught_at``.
+        settling_time, final_abs_angle, caught_at, chatter_index, tail_saturation_fraction,
+        drift_rate, holds, verdict`` (see :func:`metrics_dict`).
     """
 
     state_names: tuple[str, ...]
@@ -343,25 +344,79 @@ class SimResult:
         return pd.DataFrame(cols)
 
 
-def metrics_dict(m: np.ndarray) -> dict[str, float | None]:
-    """Name the metrics vector of the kernel (None for 'never')."""
+#: a run "holds" only if, over its last quarter, it saturates at most this fraction of samples,
+SAT_TOL = 0.05
+#: its mean |u(k) - u(k-1)| per sample stays below this fraction of u_max (no chatter),
+CHATTER_TOL = 0.02
+#: and its base rate (cart/wheel/arm speed) averages at most this over the last eighth, or is
+#: decaying (|last eighth| < 0.8 |eighth before|), in the rate's unit (m/s or rad/s)
+DRIFT_TOL = 0.05
+
+
+def metrics_dict(m: np.ndarray, cfg: np.ndarray | None = None,
+                 state_names: Sequence[str] = ()) -> dict[str, object]:
+    """Name the metrics vector of the kernel (None for 'never') and judge the run.
+
+    ``settling_time`` is the last time the angle error was outside 2 % of its peak, or None
+    ("not settled") when the run fell, or had not stayed inside the band for at least its final
+    tenth.
+    ``holds`` is True only if the run did not fall or blow up, its base rate does not run away
+    (:data:`DRIFT_TOL`), and over its last quarter it neither saturates more than
+    :data:`SAT_TOL` of the samples nor chatters (``chatter_index`` = mean |Δu| per sample /
+    u_max above :data:`CHATTER_TOL`); ``verdict`` says which criterion failed.
+    """
 
     def opt(v: float) -> float | None:
         return None if v < 0 else float(v)
 
     fell = opt(m[L.M_FELL_T])
-    return {
+    nonfinite = opt(m[L.M_NONFINITE_T])
+    out: dict[str, object] = {
         "iae": float(m[L.M_IAE]),
         "ise": float(m[L.M_ISE]),
         "max_abs_angle": float(m[L.M_MAXABS]),
         "control_energy": float(m[L.M_ENERGY]),
         "saturation_fraction": float(m[L.M_SATFRAC]),
         "fell_at": fell,
-        "nonfinite_at": opt(m[L.M_NONFINITE_T]),
-        "settling_time": float(m[L.M_SETTLE_T]),
+        "nonfinite_at": nonfinite,
         "final_abs_angle": float(m[L.M_FINAL_ABS]),
         "caught_at": opt(m[L.M_UPRIGHT_T]),
     }
+    dt = float(cfg[L.TS]) if cfg is not None else 0.0
+    t_end = float(m[L.M_STEPS]) * dt
+    # settled: inside the band from the last exit to the end, and for at least the run's final
+    # tenth (a run still moving into the band at its end is "not settled", not "settled at T")
+    settled = fell is None and nonfinite is None and (
+        cfg is None or t_end - float(m[L.M_SETTLE_T]) >= max(0.1 * t_end, 0.5 * dt))
+    out["settling_time"] = float(m[L.M_SETTLE_T]) if settled else None
+    ntail = float(m[L.M_TAIL_N])
+    umax = float(cfg[L.U_MAX]) if cfg is not None else 0.0
+    scale = umax if umax > 0 else float(m[L.M_UABS_MAX])
+    out["chatter_index"] = (float(m[L.M_TAIL_DU]) / ntail / scale) if ntail and scale > 0 else 0.0
+    out["tail_saturation_fraction"] = float(m[L.M_TAIL_SAT]) / ntail if ntail else 0.0
+    na, nb = float(m[L.M_DRIFT_NA]), float(m[L.M_DRIFT_NB])
+    di = int(cfg[L.DRIFT_IDX]) if cfg is not None else -1
+    va = float(m[L.M_DRIFT_A]) / na if na else 0.0
+    vb = float(m[L.M_DRIFT_B]) / nb if nb else 0.0
+    out["drift_rate"] = vb if di >= 0 and nb else None
+    failed: list[str] = []
+    if nonfinite is not None:
+        failed.append(f"the state became non-finite at {nonfinite:.3f} s")
+    if fell is not None:
+        failed.append(f"fell at {fell:.3f} s")
+    if not failed:
+        name = state_names[di] if 0 <= di < len(state_names) else "the base rate"
+        if di >= 0 and nb and abs(vb) > DRIFT_TOL and abs(vb) >= 0.8 * abs(va):
+            failed.append(f"drifts: {name} averages {vb:.3g} over the last eighth of the run "
+                          f"({va:.3g} the eighth before)")
+        if out["tail_saturation_fraction"] > SAT_TOL:  # type: ignore[operator]
+            failed.append(f"saturates {100 * out['tail_saturation_fraction']:.0f} % of the last quarter")
+        if out["chatter_index"] > CHATTER_TOL:  # type: ignore[operator]
+            failed.append(f"chatters: mean |du| per sample is {100 * out['chatter_index']:.1f} % of "
+                          f"{'u_max' if umax > 0 else 'max |u|'} over the last quarter")
+    out["holds"] = not failed
+    out["verdict"] = "holds" if not failed else "does not hold: " + "; ".join(failed)
+    return out
 
 
 @dataclass
@@ -401,6 +456,11 @@ def pack(
     cfg[L.ANGLE_LIMIT] = run.angle_limit
     cfg[L.ANGLE_REF] = run.angle_ref
     cfg[L.SEED] = run.seed
+    nsteps = int(round(run.duration / run.dt))
+    cfg[L.TAIL_K] = int(0.75 * nsteps)
+    cfg[L.TAIL_MID_K] = int(0.875 * nsteps)
+    drift = getattr(plant, "drift_rate", None)
+    cfg[L.DRIFT_IDX] = names.index(drift) if drift in names else -1
     cfg[L.U_MAX] = actuator.u_max
     cfg[L.DZ_PLANT] = actuator.dead_zone
     cfg[L.DZ_COMP] = actuator.dead_zone_comp
@@ -587,7 +647,7 @@ def simulate(
         u_cmd=log_u[:nlog, 0].copy(),
         u=log_u[:nlog, 1].copy(),
         mode=log_m[:nlog].astype(int),
-        metrics=metrics_dict(metrics),
+        metrics=metrics_dict(metrics, pk.cfg, plant.state_names),
         x_final=x,
         **_units(plant, run, name),
     )

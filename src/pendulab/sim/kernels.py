@@ -97,7 +97,7 @@ def advance(x, par, cfg, smode, spar, dist, ckind, cpar, cst, sst, hold, k0, nst
     The plant is integrated with fixed-step RK4 (cfg[NSUB] steps per control period), the
     controller runs every cfg[TS] seconds with zero-order hold (and an optional one-sample
     computation delay); log_u[:, 0] is the command, log_u[:, 1] the applied input.
-    hold = [u_hold, u_next, d_rand, n_saturated, initial error].
+    hold = [u_hold, u_next, d_rand, n_saturated, peak error so far].
     """
     n = NX
     k1 = np.empty(n)
@@ -126,7 +126,10 @@ def advance(x, par, cfg, smode, spar, dist, ckind, cpar, cst, sst, hold, k0, nst
     u_hold = hold[0]
     u_next = hold[1]
     d_rand = hold[2]
-    e0 = hold[4]
+    e_peak = hold[4]
+    di = int(cfg[DRIFT_IDX])
+    k_tail = cfg[TAIL_K]
+    k_mid = cfg[TAIL_MID_K]
     nlog = 0
     stopped = False
     kend = k0 + nsteps
@@ -166,11 +169,28 @@ def advance(x, par, cfg, smode, spar, dist, ckind, cpar, cst, sst, hold, k0, nst
             hold[3] += 1.0
         if mode == MODE_STABILIZE and metrics[M_UPRIGHT_T] < 0.0 and ckind == C_SUPERVISOR:
             metrics[M_UPRIGHT_T] = t
+        u_prev = u_hold
         if delay:
             u_hold = u_next
             u_next = u_act
         else:
             u_hold = u_act
+        du = abs(u_hold - u_prev) if k > 0 else 0.0
+        metrics[M_DU] += du
+        if abs(u_hold) > metrics[M_UABS_MAX]:
+            metrics[M_UABS_MAX] = abs(u_hold)
+        if k >= k_tail:
+            metrics[M_TAIL_N] += 1.0
+            metrics[M_TAIL_DU] += du
+            if sat:
+                metrics[M_TAIL_SAT] += 1.0
+            if di >= 0:
+                if k >= k_mid:
+                    metrics[M_DRIFT_B] += x[di]
+                    metrics[M_DRIFT_NB] += 1.0
+                else:
+                    metrics[M_DRIFT_A] += x[di]
+                    metrics[M_DRIFT_NA] += 1.0
         err = abs(wrap(x[ai] - aref))
         if k < kend or not last:
             metrics[M_IAE] += err * Ts
@@ -178,7 +198,9 @@ def advance(x, par, cfg, smode, spar, dist, ckind, cpar, cst, sst, hold, k0, nst
             metrics[M_ENERGY] += u_hold * u_hold * Ts
         if err > metrics[M_MAXABS]:
             metrics[M_MAXABS] = err
-        if err > 0.02 * e0:
+        if err > e_peak:
+            e_peak = err
+        if err > 0.02 * e_peak:
             metrics[M_SETTLE_T] = t
         if log_every > 0 and k % log_every == 0 and nlog < log_t.size:
             log_t[nlog] = t
@@ -210,6 +232,7 @@ def advance(x, par, cfg, smode, spar, dist, ckind, cpar, cst, sst, hold, k0, nst
     hold[0] = u_hold
     hold[1] = u_next
     hold[2] = d_rand
+    hold[4] = e_peak
     metrics[M_SATFRAC] = hold[3] / max(metrics[M_STEPS] + 1.0, 1.0)
     metrics[M_FINAL_ABS] = abs(wrap(x[ai] - aref))
     return nlog, stopped

@@ -340,13 +340,13 @@ class Sweep:
                     cluster.close()
         dt = time.perf_counter() - t0
         bar.close()
-        return self._result(out, cols, n_tr, dt, connect_s, where, b)
+        return self._result(out, cols, n_tr, dt, connect_s, where, b, pk.cfg)
 
     def _result(self, out: np.ndarray, cols: dict, n_tr: int, dt: float, connect_s: float,
-                where: str, batch: int) -> SweepResult:
+                where: str, batch: int, cfg: np.ndarray) -> SweepResult:
         import pandas as pd
 
-        df = pd.DataFrame([metrics_dict(m) for m in out])
+        df = pd.DataFrame([metrics_dict(m, cfg, self.plant.state_names) for m in out])
         for k, v in cols.items():
             df.insert(0, k, v)
         df.insert(0, "trial", np.arange(n_tr))
@@ -356,6 +356,7 @@ class Sweep:
         summary = {
             "trials": n_tr,
             "success_rate": float(ok.mean()),
+            "holds_rate": float(df["holds"].mean()),
             "success_definition": f"no fall, finite, |angle - ref| < {sa} rad at the end",
             "fell": int(df["fell_at"].notna().sum()),
             "percentiles": {
