@@ -48,7 +48,14 @@ U_SIGN_ERR = 32  # unused slot kept for layout stability
 DRIFT_IDX = 33  # state index of the base rate watched for a runaway (-1: none)
 TAIL_K = 34  # first control step of the run's last quarter (the "at rest" window)
 TAIL_MID_K = 35  # first control step of its last eighth (drift: the two eighths compared)
-CFG_SIZE = 40
+# IMU front-end quirks of a firmware (neutral: 0, 0, 1, -, 0)
+IMU_ANGLE_OFFSET = 36  # added to the accelerometer angle, rad (the board's mounting: 002's 93 deg)
+IMU_INC_OFFSET = 37  # added to every gyro increment, rad (002 adds its 93 deg inside the integration)
+IMU_INC_SCALE = 38  # gyro increment = rate * dt * scale (002: dt in ms: 1000)
+IMU_X0 = 39  # estimate before the first sample (002: prevAngle = 0) ...
+IMU_HAS_X0 = 40  # ... if 1 (else the first estimate is the accelerometer angle)
+DZ_OFFSET = 41  # actuator: a non-zero command gets this added to its magnitude (002's +-200 counts)
+CFG_SIZE = 48
 
 # --- sensors: int64 per state mode + float64 per state parameters --------------------------
 # (the filters' own memory layouts are below: CF_*, LP_*, FD_*)
@@ -57,21 +64,24 @@ SENS_ENCODER = 1  # quantized position + noise
 SENS_FD = 2  # velocity by finite difference of another (measured) state + first-order filter
 SENS_IMU_ANGLE = 3  # complementary filter of the IMU model
 SENS_GYRO = 4  # gyro rate (with bias, noise; bias compensation subtracted)
-# sensor float params per state: [quantum, noise_std, fd_source, fd_every, filt_a, 0...]
+# sensor float params per state: [quantum, noise_std, fd_source, fd_every, filt_a, offset]
 SP_Q = 0
 SP_STD = 1
 SP_SRC = 2
 SP_EVERY = 3
 SP_A = 4
-SP_SIZE = 5
+SP_OFFSET = 5  # encoder: zero error added to the quantized reading (a zero calibration's error)
+SP_SIZE = 6
 
-# --- disturbances: rows of [kind, t0, t1, amplitude, frequency, target] --------------------
+# --- disturbances: rows of [kind, t0, t1, amplitude, frequency, target, where] -------------
 D_PULSE = 0
 D_STEP = 1
 D_SINE = 2
 D_RANDOM = 3
 D_KICK = 4  # state jump of `amplitude` on state `target` at t0
-DIST_COLS = 6
+D_TARGET = 5  # column: target state (kick, output), -1 for the input
+D_WHERE = 6  # column: 0 the plant input (or a kick), 1 added to the measurement of `target`
+DIST_COLS = 7
 
 # --- filter memories (one row of the simulator's per-state sensor memory, SST_SIZE wide) ----
 SST_SIZE = 4
@@ -122,12 +132,26 @@ PID_SETPOINT = 5
 PID_UMIN = 6
 PID_UMAX = 7
 PID_WRAP = 8  # 1: wrap the error to [-pi, pi)
-PID_SIZE = 9
-PIDS_I = 0  # memory: integral term
+# firmware options (the seeds' own PIDs); the defaults (1, 1, 1, 0, ...) leave the textbook PID
+PID_ESCALE = 9  # the firmware's error unit per rad (180/pi: a PID on degrees)
+PID_OSCALE = 10  # applied input per firmware output unit (7.4/255: PWM counts -> volts)
+PID_DTSCALE = 11  # the firmware's time unit per second (1000: dt in milliseconds, 002)
+PID_ICLAMP = 12  # |integral of e| limited to this, firmware units (002: 255); 0: none
+PID_DCLAMP = 13  # |de/dt| limited to this, firmware units (002: 255); 0: none
+PID_IBAND = 14  # integrate only while |e| < this, firmware units (004's I_BAND_DEG); 0: always
+PID_EDEAD = 15  # output 0 when |e| < EDEAD and |u| < UDEAD (004's dead zone); 0: off
+PID_UDEAD = 16  # ... firmware output units
+PID_DTQ = 17  # the firmware's clock tick, s (004: dt from millis(): 0.001); 0: dt is exact
+PID_BUMPLESS = 18  # 1: the first derivative uses e(0) as e(-1); 0: e(-1) = 0 (a C global's start)
+PID_ANTIWINDUP = 19  # 1: conditional integration while saturated; 0: none (the seeds' firmware)
+PID_SIZE = 20
+PIDS_I = 0  # memory: integral term (Ki-weighted)
 PIDS_D = 1  # filtered derivative term
 PIDS_EPREV = 2  # previous error
 PIDS_STARTED = 3
-PIDS_SIZE = 4
+PIDS_K = 4  # samples since the start (the firmware clock)
+PIDS_STAMP = 5  # the firmware's time stamp of the previous sample, s
+PIDS_SIZE = 6
 
 # RST: [nr, ns, nt, idx, setpoint, wrap, R[0..nr-1], S[0..ns-1], T[0..nt-1]]
 RST_NR = 0

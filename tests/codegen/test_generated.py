@@ -171,3 +171,41 @@ def _noiseless(sc):
     sens = tuple(dataclasses.replace(s, acc_noise=0.0, gyro_noise=0.0) if isinstance(s, IMU) else
                  dataclasses.replace(s, noise=0.0) if isinstance(s, Encoder) else s for s in sc.sensors)
     return dataclasses.replace(sc, sensors=sens)
+
+
+@pytest.mark.parametrize("ft", ["float64", "float32"])
+def test_pid_firmware_options(tmp_path, rng, ft):
+    """002/004 firmware features in the generated PID: units, clamps, band, dead zone, millis dt."""
+    p = get_plant("furuta")
+    ctl = C.PID(Kp=40.0, Ki=5.0, Kd=0.2, dt=0.0025, output="alpha", error_scale=180 / math.pi,
+                output_scale=0.05, dt_scale=1000.0, i_clamp=30.0, d_clamp=400.0, i_band=8.0,
+                e_dead=0.5, u_dead=0.8, dt_quantum=1e-3, bumpless=False, anti_windup=False,
+                umin=-12.0, umax=12.0)
+    code = generate_loop(name="fw", plant=p, controller=ctl, dt=0.0025, float_type=ft,
+                         actuator=Actuator(u_max=12.0, dead_zone_offset=1.5, pwm_bits=10))
+    X = _states(rng, 4, [0.5, 0.2, 2.0, 2.0], dt=0.0025)
+    if ft == "float32":  # stay clear of thresholds (clamps, band, dead zone, clock ticks), where a
+        # float32 rounding may legitimately decide differently
+        code = generate_loop(name="fw32", plant=p, controller=C.PID(
+            Kp=40.0, Ki=5.0, Kd=0.2, dt=0.0025, output="alpha", error_scale=180 / math.pi,
+            output_scale=0.05, dt_scale=1000.0, bumpless=False), dt=0.0025, float_type=ft)
+    c, ref, err = _check(code, X, tmp_path, F64_TOL if ft == "float64" else F32_TOL)
+    if ft == "float64":
+        assert err == 0.0
+
+
+def test_sensor_firmware_quirks(tmp_path, rng):
+    """002's IMU front end (mounting offset, 93 deg added to every increment, dt in ms, estimate
+    starting at 0) and 004's zero calibration, in the generated sensor code."""
+    p = get_plant("two-wheeled")
+    sensors = (IMU(theta="theta", theta_dot="theta_dot", base_velocity="phi_dot", base_scale=0.034,
+                   d=0.07, T=0.75, angle_offset=math.radians(93), increment_offset=math.radians(93),
+                   increment_scale=1000.0, theta0=0.0),
+               Encoder(state="phi", ppr=11, quadrature=1, calibrated_at=math.pi))
+    ctl = C.StateFeedback([-40.0, -0.1, -3.0, -0.2, 0.0], 0.01)
+    code = generate_loop(name="quirks", plant=p, controller=ctl, dt=0.01, sensors=sensors)
+    assert "zero error" in code.files["quirks.c"]
+    X = _states(rng, 5, [0.3, 20.0, 2.0, 20.0, 1.0], dt=0.01)
+    XD = _states(rng, 5, [2.0, 20.0, 20.0, 50.0, 1.0], dt=0.01)
+    c, ref, err = _check(code, X, tmp_path, F64_TOL, XD=XD)
+    assert err == 0.0

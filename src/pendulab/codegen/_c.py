@@ -114,7 +114,18 @@ def _params(spec: LoopSpec) -> tuple[list[tuple[str, str, str]], dict]:
                            ("Tf", "derivative filter, s", c[L.PID_TF]),
                            ("setpoint", "set point of the measured state", c[L.PID_SETPOINT]),
                            ("umin", "lower output limit", c[L.PID_UMIN]),
-                           ("umax", "upper output limit", c[L.PID_UMAX])):
+                           ("umax", "upper output limit", c[L.PID_UMAX]),
+                           ("error_scale", "firmware error units per SI unit", c[L.PID_ESCALE]),
+                           ("output_scale", "applied input per firmware output unit", c[L.PID_OSCALE]),
+                           ("dt_scale", "firmware time units per second", c[L.PID_DTSCALE]),
+                           ("i_clamp", "limit of the integral of e (0: none)", c[L.PID_ICLAMP]),
+                           ("d_clamp", "limit of de/dt (0: none)", c[L.PID_DCLAMP]),
+                           ("i_band", "integrate only while |e| < i_band (0: always)", c[L.PID_IBAND]),
+                           ("e_dead", "dead zone: u = 0 if |e| < e_dead and |u| < u_dead", c[L.PID_EDEAD]),
+                           ("u_dead", "dead zone output threshold", c[L.PID_UDEAD]),
+                           ("dt_quantum", "firmware clock tick, s (0: dt exact)", c[L.PID_DTQ]),
+                           ("bumpless", "1: no derivative kick on the first sample", c[L.PID_BUMPLESS]),
+                           ("anti_windup", "1: conditional integration while saturated", c[L.PID_ANTIWINDUP])):
             fields.append((R, nm, doc))
             vals[nm] = v
     elif k == L.C_RST:
@@ -156,7 +167,9 @@ def _state_fields(spec: LoopSpec) -> list[tuple[str, str, str]]:
         out += [("int", "mode", "0 stabilizer, 1 swing-up"), (R, "z", "stabilizer integral state")]
     elif k == L.C_PID:
         out += [(R, "pid_i", "integral term"), (R, "pid_d", "filtered derivative term"),
-                (R, "pid_e_prev", "previous error"), ("int", "pid_started", "0 until the first sample")]
+                (R, "pid_e_prev", "previous error"), ("int", "pid_started", "0 until the first sample"),
+                (R, "pid_k", "samples since the start (the firmware clock)"),
+                (R, "pid_stamp", "firmware time stamp of the previous sample, s")]
     elif k == L.C_RST:
         nr, ns, nt = int(c[L.RST_NR]), int(c[L.RST_NS]), int(c[L.RST_NT])
         out += [(R, f"yh[{nr}]", "y(k), y(k-1), ..."), (R, f"uh[{ns}]", "u(k-1), u(k-2), ..."),
@@ -323,25 +336,47 @@ def _controller_code(spec: LoopSpec) -> str:
         return "    mode = 0;\n" + _sf_code(p, ft, _sf_values(c, 0), "s->z", n)
     if k == L.C_PID:
         idx = int(c[L.PID_IDX])
-        wrap = f"    if (1) e = {p}_wrap(e);\n" if c[L.PID_WRAP] != 0.0 else ""
+        wrap = f"        e = {p}_wrap(e);\n" if c[L.PID_WRAP] != 0.0 else ""
+        fmin, fmax, fabs, floor = fn("fmin", ft), fn("fmax", ft), fn("fabs", ft), fn("floor", ft)
         return f"""    mode = 0;
     {{
-        /* parallel PID on e = setpoint - y[{idx}] ({spec.state_names[idx]}) */
+        /* parallel PID on e = setpoint - y[{idx}] ({spec.state_names[idx]}), as
+         * pendulab.controllers._kernels.pid_step (firmware options: error/output/time units,
+         * clamps, integral band, dead zone, the firmware clock) */
         {R} e = p->setpoint - y[{idx}];
-        {R} u_try;
-{wrap.replace('    if (1) ', '        ')}        if (!s->pid_started) {{  /* bumpless start: no derivative kick on the first sample */
-            s->pid_e_prev = e;
+        {R} dt = {DT};
+        {R} de, u_try;
+        int integrate;
+{wrap}        e = e * p->error_scale;
+        if (p->dt_quantum > {z0}) {{  /* dt from the firmware's time stamps */
+            {R} stamp = {floor}(s->pid_k * {DT} / p->dt_quantum + {lit(1e-9, ft)}) * p->dt_quantum;
+            dt = stamp - s->pid_stamp;
+            s->pid_stamp = stamp;
+            s->pid_k += {lit(1.0, ft)};
+        }}
+        dt = dt * p->dt_scale;
+        if (!s->pid_started) {{  /* bumpless start: no derivative kick on the first sample */
+            if (p->bumpless != {z0}) s->pid_e_prev = e;
             s->pid_started = 1;
         }}
+        de = e - s->pid_e_prev;
+        if (p->d_clamp > {z0} && dt > {z0}) de = {fmin}({fmax}(de / dt, -p->d_clamp), p->d_clamp) * dt;
         /* derivative with first-order filter, backward Euler: D = Kd s / (Tf s + 1) */
-        s->pid_d = (p->Tf * s->pid_d + p->Kd * (e - s->pid_e_prev)) / (p->Tf + {DT});
+        if (p->Tf + dt > {z0}) s->pid_d = (p->Tf * s->pid_d + p->Kd * de) / (p->Tf + dt);
         s->pid_e_prev = e;
-        u_try = p->Kp * e + s->pid_i + p->Ki * {DT} * e + s->pid_d;
+        integrate = p->i_band <= {z0} || {fabs}(e) < p->i_band;
+        u_try = (p->Kp * e + s->pid_i + p->Ki * dt * e + s->pid_d) * p->output_scale;
         /* conditional integration (clamping anti-windup) */
-        if (!((u_try > p->umax && e * p->Ki > {z0}) || (u_try < p->umin && e * p->Ki < {z0}))) {{
-            s->pid_i += p->Ki * {DT} * e;
+        if (p->anti_windup != {z0} && ((u_try > p->umax && e * p->Ki > {z0}) || (u_try < p->umin && e * p->Ki < {z0})))
+            integrate = 0;
+        if (integrate) {{
+            {R} icl = {fabs}(p->Ki) * p->i_clamp;
+            s->pid_i += p->Ki * dt * e;
+            if (icl > {z0}) s->pid_i = {fmin}({fmax}(s->pid_i, -icl), icl);
         }}
         u = p->Kp * e + s->pid_i + s->pid_d;
+        if (p->e_dead > {z0} && {fabs}(e) < p->e_dead && {fabs}(u) < p->u_dead) u = {z0};
+        u = u * p->output_scale;
         if (u < p->umin) u = p->umin;  /* min(max(u, umin), umax) */
         if (u > p->umax) u = p->umax;
     }}
@@ -441,8 +476,10 @@ def _sensor_code(spec: LoopSpec) -> str:
     for i, s in enumerate(spec.state_names):
         m = spec.smode[i]
         if m == L.SENS_ENCODER:
-            out.append(f"    y[{i}] = ({R})in->{s}_counts * {lit(spec.spar[i, L.SP_Q], ft)};"
-                       f"  /* quantum 2 pi scale/(ppr quadrature) */\n")
+            off = spec.spar[i, L.SP_OFFSET]
+            out.append(f"    y[{i}] = ({R})in->{s}_counts * {lit(spec.spar[i, L.SP_Q], ft)}"
+                       + (f" + {lit(off, ft)}" if off else "")
+                       + f";  /* quantum 2 pi scale/(ppr quadrature){' + zero error' if off else ''} */\n")
         elif m == L.SENS_GYRO:
             out.append(f"    y[{i}] = in->{s}_gyro - {lit(cfg[L.IMU_BIAS_COMP], ft)};  /* bias compensation */\n")
         elif m == L.SENS_IDEAL:
@@ -460,12 +497,24 @@ def _sensor_code(spec: LoopSpec) -> str:
                        f"{lit(spec.spar[i, L.SP_A], ft)}, {lit(float(every), ft)});\n")
         elif m == L.SENS_IMU_ANGLE:
             al = cfg[L.IMU_ALPHA]
+            # the firmware's front-end quirks (neutral by default), as pendulab.sim._engine.sense
+            init = ""
+            if cfg[L.IMU_HAS_X0]:
+                init = (f"        if (s->imu_cf[{L.CF_STARTED}] == {lit(0.0, ft)}) {{  /* the initial estimate */\n"
+                        f"            s->imu_cf[{L.CF_X}] = {lit(cfg[L.IMU_X0], ft)};\n"
+                        f"            s->imu_cf[{L.CF_STARTED}] = {lit(1.0, ft)};\n        }}\n")
+            aoff = f" + {lit(cfg[L.IMU_ANGLE_OFFSET], ft)}" if cfg[L.IMU_ANGLE_OFFSET] else ""
+            inc = f"gyro * {p.upper()}_DT"
+            if cfg[L.IMU_INC_SCALE] != 1.0:
+                inc += f" * {lit(cfg[L.IMU_INC_SCALE], ft)}"
+            if cfg[L.IMU_INC_OFFSET]:
+                inc += f" + {lit(cfg[L.IMU_INC_OFFSET], ft)}"
             out.append(f"""    {{
         /* accelerometer angle from the body-axis specific force, gyro with bias compensation,
          * complementary filter alpha = T/(T + DT) = {al!r} */
         {R} gyro = in->imu_gyro - {lit(cfg[L.IMU_BIAS_COMP], ft)};
-        y[{i}] = {p}_complementary_step(s->imu_cf, {p}_accel_angle(in->imu_acc_f, in->imu_acc_u),
-                                        gyro * {p.upper()}_DT, {lit(al, ft)});
+{init}        y[{i}] = {p}_complementary_step(s->imu_cf, {p}_accel_angle(in->imu_acc_f, in->imu_acc_u){aoff},
+                                        {inc}, {lit(al, ft)});
     }}
 """)
     return "".join(out)
@@ -499,6 +548,13 @@ def _actuator_code(spec: LoopSpec) -> str:
         {R} av = {fabs}(v);
         if (av > {U}) av = {U};
         v = {p}_sgn(v) * ({lit(dz, ft)} + av * ({U} - {lit(dz, ft)}) / {U});
+    }}
+""")
+        off = cfg[L.DZ_OFFSET]
+        if off > 0:
+            out.append(f"""    if (v != {z0}) {{  /* dead-zone compensation by an offset: sign(v) (|v| + offset) */
+        v = {p}_sgn(v) * ({fabs}(v) + {lit(off, ft)});
+        if ({fabs}(v) > {U}) out->saturated = 1;
     }}
 """)
         out.append(f"    if ({fabs}(v) >= {U}) v = {p}_sgn(v) * {U};  /* saturation */\n")

@@ -176,6 +176,39 @@ class PID(Controller):
 
     ``C(s) = Kp + Ki/s + Kd s/(Tf s + 1)`` acting on ``e = setpoint - y[output]``; discretized with
     forward Euler for I and backward Euler for the filtered D, output limited to [umin, umax].
+
+    The firmware options run a microcontroller's PID exactly as written (all neutral by
+    default).  With ``e_fw = error_scale · e`` and ``dt_fw = dt_scale · dt_clock``:
+    ``I += Ki e_fw dt_fw`` (only while ``|e_fw| < i_band``; ``|∫e_fw dt_fw| <= i_clamp``),
+    ``D = Kd clip((e_fw - e_prev)/dt_fw, ±d_clamp)``, ``u_fw = Kp e_fw + I + D``, zeroed when
+    ``|e_fw| < e_dead`` and ``|u_fw| < u_dead``, applied as ``u = output_scale · u_fw``.
+    ``dt_clock`` is the control period, or -- with ``dt_quantum`` -- the difference of the
+    firmware's time stamps ``floor(t/dt_quantum) dt_quantum`` (``millis()``: 0.001 s).
+
+    Parameters
+    ----------
+    error_scale : float
+        Firmware error units per SI unit (``180/pi`` for a PID on degrees).
+    output_scale : float
+        Applied input per firmware output unit (``7.4/255`` V per PWM count; negative when the
+        firmware's positive output drives the input negative, as 002's "output > 0: backward").
+    dt_scale : float
+        Firmware time units per second (1000: dt in milliseconds, 002's firmware).
+    i_clamp, d_clamp : float
+        Limits of the integral of ``e_fw`` and of ``de_fw/dt_fw``, firmware units (002: 255);
+        0: none.
+    i_band : float
+        Integrate only while ``|e_fw| < i_band`` (004's ``I_BAND_DEG``); 0: always.
+    e_dead, u_dead : float
+        004's dead zone: the output is 0 when ``|e_fw| < e_dead`` and ``|u_fw| < u_dead``.
+    dt_quantum : float
+        The firmware clock's tick, s (0: dt is the exact control period).
+    bumpless : bool
+        The first sample's derivative uses ``e(0)`` as the previous error (no kick); False
+        starts from ``e(-1) = 0`` as a C firmware's zeroed globals do.
+    anti_windup : bool
+        Clamping anti-windup (no integration while the output is saturated in the direction
+        the error pushes); the seeds' firmware has none (False).
     """
 
     Kp: float
@@ -188,6 +221,17 @@ class PID(Controller):
     umin: float = -math.inf
     umax: float = math.inf
     wrap: bool = False
+    error_scale: float = 1.0
+    output_scale: float = 1.0
+    dt_scale: float = 1.0
+    i_clamp: float = 0.0
+    d_clamp: float = 0.0
+    i_band: float = 0.0
+    e_dead: float = 0.0
+    u_dead: float = 0.0
+    dt_quantum: float = 0.0
+    bumpless: bool = True
+    anti_windup: bool = True
     kind: int = field(default=L.C_PID, init=False, repr=False)
 
     def __post_init__(self) -> None:
@@ -198,6 +242,20 @@ class PID(Controller):
             raise ParameterError(f"umin must be < umax, got {self.umin} >= {self.umax}")
         self.Kp, self.Ki, self.Kd = (float(v) for v in _finite("PID gains", [self.Kp, self.Ki, self.Kd]))
         self.Tf = float(self.Tf)
+        for nm in ("error_scale", "output_scale", "dt_scale"):
+            v = getattr(self, nm)
+            if isinstance(v, bool) or not isinstance(v, int | float) or not (math.isfinite(v) and v != 0):
+                raise ParameterError(f"{nm} must be a finite non-zero number, got {v!r}")
+            setattr(self, nm, float(v))
+        if self.dt_scale < 0:
+            raise ParameterError(f"dt_scale must be > 0 (time units per second), got {self.dt_scale}")
+        for nm in ("i_clamp", "d_clamp", "i_band", "e_dead", "u_dead", "dt_quantum"):
+            v = getattr(self, nm)
+            if isinstance(v, bool) or not isinstance(v, int | float) or not (math.isfinite(v) and v >= 0):
+                raise ParameterError(f"{nm} must be a finite number >= 0 (0: off), got {v!r}")
+            setattr(self, nm, float(v))
+        if (self.e_dead > 0) != (self.u_dead > 0):
+            raise ParameterError("e_dead and u_dead go together (004's dead zone needs both > 0)")
 
     def pack(self, state_names):
         idx = _index(state_names, self.output)
@@ -207,6 +265,12 @@ class PID(Controller):
         par[L.PID_KP], par[L.PID_KI], par[L.PID_KD], par[L.PID_TF] = self.Kp, self.Ki, self.Kd, self.Tf
         par[L.PID_IDX], par[L.PID_SETPOINT], par[L.PID_UMIN], par[L.PID_UMAX] = idx, self.setpoint, lo, hi
         par[L.PID_WRAP] = float(self.wrap)
+        par[L.PID_ESCALE], par[L.PID_OSCALE], par[L.PID_DTSCALE] = (
+            self.error_scale, self.output_scale, self.dt_scale)
+        par[L.PID_ICLAMP], par[L.PID_DCLAMP], par[L.PID_IBAND] = self.i_clamp, self.d_clamp, self.i_band
+        par[L.PID_EDEAD], par[L.PID_UDEAD], par[L.PID_DTQ] = self.e_dead, self.u_dead, self.dt_quantum
+        par[L.PID_BUMPLESS] = float(self.bumpless)
+        par[L.PID_ANTIWINDUP] = float(self.anti_windup)
         return par, np.zeros(L.PIDS_SIZE)
 
     def tunables(self, state_names):

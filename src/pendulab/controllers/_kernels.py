@@ -28,18 +28,31 @@ from ..layout import (
     LTI_WRAP,
     MODE_STABILIZE,
     MODE_SWINGUP,
+    PID_ANTIWINDUP,
+    PID_BUMPLESS,
+    PID_DCLAMP,
+    PID_DTQ,
+    PID_DTSCALE,
+    PID_EDEAD,
+    PID_ESCALE,
+    PID_IBAND,
+    PID_ICLAMP,
     PID_IDX,
     PID_KD,
     PID_KI,
     PID_KP,
+    PID_OSCALE,
     PID_SETPOINT,
     PID_TF,
+    PID_UDEAD,
     PID_UMAX,
     PID_UMIN,
     PID_WRAP,
     PIDS_D,
     PIDS_EPREV,
     PIDS_I,
+    PIDS_K,
+    PIDS_STAMP,
     PIDS_STARTED,
     RST_COEF,
     RST_IDX,
@@ -101,25 +114,57 @@ def state_feedback_step(cpar, off, cst, soff, y, Ts):
 @kernel(inline=True)
 def pid_step(cpar, cst, y, Ts):
     """Parallel PID ``Kp e + Ki/s e + Kd s/(Tf s + 1) e`` on ``e = setpoint - y[idx]``:
-    forward Euler for I, backward Euler for the filtered D, clamping anti-windup."""
+    forward Euler for I, backward Euler for the filtered D, clamping anti-windup.
+
+    The firmware options (``PID_ESCALE`` ... ``PID_DTQ``, all neutral by default) run the
+    seeds' own PIDs as written: the error and the output in the firmware's units, dt in its
+    time unit and from its clock, limits on the integral and on the derivative, an integral
+    band, and a dead zone that zeroes a small output for a small error.
+    """
     kp, ki, kd, tf = cpar[PID_KP], cpar[PID_KI], cpar[PID_KD], cpar[PID_TF]
     idx = int(cpar[PID_IDX])
     e = cpar[PID_SETPOINT] - y[idx]
     if cpar[PID_WRAP] != 0.0:
         e = wrap(e)
+    e = e * cpar[PID_ESCALE]
+    # the sample time the firmware computes with: its clock's ticks between samples, in its unit
+    dt = Ts
+    q = cpar[PID_DTQ]
+    if q > 0.0:
+        stamp = math.floor(cst[PIDS_K] * Ts / q + 1e-9) * q
+        dt = stamp - cst[PIDS_STAMP]
+        cst[PIDS_STAMP] = stamp
+        cst[PIDS_K] += 1.0
+    dt = dt * cpar[PID_DTSCALE]
     umin, umax = cpar[PID_UMIN], cpar[PID_UMAX]
+    osc = cpar[PID_OSCALE]
     if cst[PIDS_STARTED] == 0.0:  # bumpless start: no derivative kick on the first sample
-        cst[PIDS_EPREV] = e
+        if cpar[PID_BUMPLESS] != 0.0:
+            cst[PIDS_EPREV] = e
         cst[PIDS_STARTED] = 1.0
+    de = e - cst[PIDS_EPREV]
+    dcl = cpar[PID_DCLAMP]
+    if dcl > 0.0 and dt > 0.0:  # the firmware limits de/dt before Kd
+        de = min(max(de / dt, -dcl), dcl) * dt
     # derivative with first-order filter, backward Euler: D = Kd s / (Tf s + 1)
-    cst[PIDS_D] = (tf * cst[PIDS_D] + kd * (e - cst[PIDS_EPREV])) / (tf + Ts)
+    if tf + dt > 0.0:
+        cst[PIDS_D] = (tf * cst[PIDS_D] + kd * de) / (tf + dt)
     cst[PIDS_EPREV] = e
-    u_try = kp * e + cst[PIDS_I] + ki * Ts * e + cst[PIDS_D]
+    band = cpar[PID_IBAND]
+    integrate = band <= 0.0 or abs(e) < band
+    u_try = (kp * e + cst[PIDS_I] + ki * dt * e + cst[PIDS_D]) * osc
     # conditional integration (clamping anti-windup)
-    if not ((u_try > umax and e * ki > 0.0) or (u_try < umin and e * ki < 0.0)):
-        cst[PIDS_I] += ki * Ts * e
+    if cpar[PID_ANTIWINDUP] != 0.0 and ((u_try > umax and e * ki > 0.0) or (u_try < umin and e * ki < 0.0)):
+        integrate = False
+    if integrate:
+        cst[PIDS_I] += ki * dt * e
+        icl = abs(ki) * cpar[PID_ICLAMP]
+        if icl > 0.0:  # the firmware limits the integral of e before Ki
+            cst[PIDS_I] = min(max(cst[PIDS_I], -icl), icl)
     u = kp * e + cst[PIDS_I] + cst[PIDS_D]
-    return min(max(u, umin), umax)
+    if cpar[PID_EDEAD] > 0.0 and abs(e) < cpar[PID_EDEAD] and abs(u) < cpar[PID_UDEAD]:
+        u = 0.0
+    return min(max(u * osc, umin), umax)
 
 
 @kernel(inline=True)

@@ -10,15 +10,26 @@ Array layouts are named in :mod:`pendulab.layout`.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from .._jit import kernel, sgn
 from ..estimation._kernels import accel_angle, complementary_step, fd_velocity_step, imu_specific_force
 from ..layout import (
+    CF_STARTED,
+    CF_X,
+    D_PULSE,
+    D_SINE,
+    D_STEP,
+    D_TARGET,
+    D_WHERE,
     DZ_COMP,
+    DZ_OFFSET,
     DZ_PLANT,
     IMU_ACC_STD,
     IMU_ALPHA,
+    IMU_ANGLE_OFFSET,
     IMU_BASESCALE,
     IMU_BASEVEL,
     IMU_BIAS_COMP,
@@ -26,8 +37,12 @@ from ..layout import (
     IMU_G,
     IMU_GYRO_BIAS,
     IMU_GYRO_STD,
+    IMU_HAS_X0,
+    IMU_INC_OFFSET,
+    IMU_INC_SCALE,
     IMU_THETA,
     IMU_THETADOT,
+    IMU_X0,
     PWM_BITS,
     SENS_ENCODER,
     SENS_FD,
@@ -35,6 +50,7 @@ from ..layout import (
     SENS_IMU_ANGLE,
     SP_A,
     SP_EVERY,
+    SP_OFFSET,
     SP_Q,
     SP_SRC,
     SP_STD,
@@ -46,14 +62,19 @@ from ..layout import (
 
 @kernel(inline=True)
 def actuate(u, cfg):
-    """Command -> applied actuator value: dead-zone compensation, saturation, PWM, dead band,
-    bridge drop.  Returns ``(applied, saturated)``."""
+    """Command -> applied actuator value: dead-zone compensation (map or offset), saturation,
+    PWM, dead band, bridge drop.  Returns ``(applied, saturated)``."""
     umax = cfg[U_MAX]
     v = u
     sat = umax > 0.0 and abs(u) > umax
     dz = cfg[DZ_COMP]
     if dz > 0.0 and umax > 0.0 and v != 0.0:
         v = sgn(v) * (dz + min(abs(v), umax) * (umax - dz) / umax)
+    off = cfg[DZ_OFFSET]
+    if off > 0.0 and v != 0.0:
+        v = sgn(v) * (abs(v) + off)
+        if umax > 0.0 and abs(v) > umax:  # the offset pushed it past the limit
+            sat = True
     if umax > 0.0 and abs(v) >= umax:
         v = sgn(v) * umax
     bits = cfg[PWM_BITS]
@@ -84,6 +105,7 @@ def sense(x, xdot, cfg, mode, spar, sst, y):
             v = x[i]
             if q > 0.0:
                 v = np.round(v / q) * q
+            v += spar[i, SP_OFFSET]  # the zero calibration's error (0: exact)
             if spar[i, SP_STD] > 0.0:
                 v += spar[i, SP_STD] * np.random.standard_normal()
             y[i] = v
@@ -109,4 +131,28 @@ def sense(x, xdot, cfg, mode, spar, sst, y):
             gyro = x[thdi] + cfg[IMU_GYRO_BIAS] - cfg[IMU_BIAS_COMP]
             if cfg[IMU_GYRO_STD] > 0.0:
                 gyro += cfg[IMU_GYRO_STD] * np.random.standard_normal()
-            y[i] = complementary_step(sst[i], accel_angle(ff, fu), gyro * Ts, cfg[IMU_ALPHA])
+            if sst[i, CF_STARTED] == 0.0 and cfg[IMU_HAS_X0] != 0.0:  # the firmware's initial estimate
+                sst[i, CF_X] = cfg[IMU_X0]
+                sst[i, CF_STARTED] = 1.0
+            inc = gyro * Ts * cfg[IMU_INC_SCALE] + cfg[IMU_INC_OFFSET]
+            y[i] = complementary_step(sst[i], accel_angle(ff, fu) + cfg[IMU_ANGLE_OFFSET], inc,
+                                      cfg[IMU_ALPHA])
+
+
+@kernel(inline=True)
+def dist_output(t, dist, nd, y):
+    """Add the output disturbances active at time t to the measurements ``y`` (000's Simulink
+    model adds its impulse and sine to the measured angle)."""
+    for j in range(nd):
+        if dist[j, D_WHERE] != 1.0:
+            continue
+        kind = dist[j, 0]
+        t0 = dist[j, 1]
+        t1 = dist[j, 2]
+        i = int(dist[j, D_TARGET])
+        if kind == D_PULSE and t0 <= t < t1:
+            y[i] += dist[j, 3]
+        elif kind == D_STEP and t >= t0:
+            y[i] += dist[j, 3]
+        elif kind == D_SINE and t >= t0 and (t1 <= t0 or t < t1):
+            y[i] += dist[j, 3] * math.sin(2.0 * math.pi * dist[j, 4] * (t - t0))

@@ -10,7 +10,7 @@ import math
 import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
 
@@ -53,6 +53,9 @@ class Actuator:
     dead_zone_comp : float
         Firmware compensation: a non-zero command is mapped to
         ``sign(u) (dz + |u| (u_max - dz)/u_max)`` (e.g. 001's PWM map 585..1023 of 1023).
+    dead_zone_offset : float
+        Firmware compensation by an added offset: a non-zero command becomes
+        ``sign(u) (|u| + offset)`` before the saturation (002: ±200 of 255 PWM counts).
     pwm_bits : int
         PWM resolution; the command is rounded to ``2**bits - 1`` levels over ``±u_max``.
     bridge_drop : float
@@ -65,6 +68,7 @@ class Actuator:
     u_max: float = 0.0
     dead_zone: float = 0.0
     dead_zone_comp: float = 0.0
+    dead_zone_offset: float = 0.0
     pwm_bits: int = 0
     bridge_drop: float = 0.0
     current_limit: float = 0.0
@@ -74,8 +78,14 @@ class Actuator:
     speed_state_minus: str | None = None
 
     def __post_init__(self) -> None:
-        for f in ("u_max", "dead_zone", "dead_zone_comp", "bridge_drop", "current_limit"):
+        for f in ("u_max", "dead_zone", "dead_zone_comp", "dead_zone_offset", "bridge_drop",
+                  "current_limit"):
             _pos(f"actuator.{f}", getattr(self, f), allow_zero=True)
+        if self.dead_zone_offset and not self.u_max:
+            raise ParameterError("actuator.dead_zone_offset needs actuator.u_max (the full scale)")
+        if self.dead_zone_offset and self.dead_zone_comp:
+            raise ParameterError("actuator: dead_zone_comp and dead_zone_offset are two ways of the "
+                                 "same compensation; give one")
         if self.dead_zone_comp and not self.u_max:
             raise ParameterError("actuator.dead_zone_comp needs actuator.u_max (the full scale)")
         if self.u_max and self.dead_zone_comp >= self.u_max:
@@ -95,16 +105,23 @@ class Actuator:
 @dataclass(frozen=True)
 class Encoder:
     """Incremental encoder on an angle (or position) state: quantum ``2π/(ppr·quadrature)``
-    (times ``scale`` for a linear axis, e.g. the pulley radius)."""
+    (times ``scale`` for a linear axis, e.g. the pulley radius), plus a zero error
+    (:attr:`offset`: ``zero_offset``, and the error of a zero calibration at ``calibrated_at``)."""
 
     state: str
     ppr: float
     quadrature: int = 4
     scale: float = 1.0
     noise: float = 0.0
+    zero_offset: float = 0.0
+    calibrated_at: float | None = None
 
     def __post_init__(self) -> None:
         _pos("Encoder.ppr (pulses per revolution)", self.ppr)
+        for f in ("zero_offset",) + (("calibrated_at",) if self.calibrated_at is not None else ()):
+            v = getattr(self, f)
+            if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
+                raise ParameterError(f"Encoder.{f} must be a finite number (state units), got {v!r}")
         if self.quadrature not in (1, 2, 4):
             raise ParameterError(f"Encoder.quadrature must be 1, 2 or 4 edges per pulse, got "
                                  f"{self.quadrature!r}")
@@ -115,6 +132,19 @@ class Encoder:
     def quantum(self) -> float:
         """Smallest measurable step, state units."""
         return 2.0 * math.pi * self.scale / (self.ppr * self.quadrature)
+
+    @property
+    def offset(self) -> float:
+        """Zero error of the reading, state units: ``zero_offset`` plus, with ``calibrated_at``,
+        the error of a firmware's zero calibration (004: the pendulum hanging at pi), which
+        stores the quantized reading there as ``calibrated_at``."""
+        off = float(self.zero_offset)
+        if self.calibrated_at is not None:
+            q = self.quantum
+            err = float(self.calibrated_at) - round(self.calibrated_at / q) * q
+            if abs(err) > 1e-9 * q:  # a whole number of counts calibrates exactly
+                off += err
+        return off
 
 
 @dataclass(frozen=True)
@@ -148,6 +178,12 @@ class IMU:
     force (its own acceleration minus gravity) in body axes, so base accelerations fool it;
     the gyro has a bias and white noise; the filter is
     ``θ = α(θ + ω dt) + (1 − α) θ_acc``, ``α = T/(T + dt)`` (003 eq. 5.2–5.3).
+
+    A firmware's front-end quirks, neutral by default: ``angle_offset`` (rad) added to the
+    accelerometer angle (the board's mounting), the gyro increment taken as
+    ``ω dt · increment_scale + increment_offset`` (002's firmware: dt in milliseconds and its
+    93° added inside the integration), and ``theta0``, the estimate before the first sample
+    (002: 0; default: the first estimate is the accelerometer angle).
     """
 
     theta: str
@@ -161,9 +197,18 @@ class IMU:
     bias_compensation: float = 0.0
     T: float = 0.5
     g: float = 9.81
+    angle_offset: float = 0.0
+    increment_offset: float = 0.0
+    increment_scale: float = 1.0
+    theta0: float | None = None
 
     def __post_init__(self) -> None:
         _pos("IMU.d (distance from the pivot, m)", self.d, allow_zero=True)
+        for f in ("angle_offset", "increment_offset") + (("theta0",) if self.theta0 is not None else ()):
+            v = getattr(self, f)
+            if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
+                raise ParameterError(f"IMU.{f} must be a finite number (rad), got {v!r}")
+        _pos("IMU.increment_scale", self.increment_scale)
         for f in ("acc_noise", "gyro_noise"):
             _pos(f"IMU.{f}", getattr(self, f), allow_zero=True)
         for f in ("gyro_bias", "bias_compensation", "base_scale"):
@@ -181,8 +226,10 @@ _DKIND = {"pulse": L.D_PULSE, "step": L.D_STEP, "sine": L.D_SINE, "random": L.D_
 
 @dataclass(frozen=True)
 class Disturbance:
-    """A disturbance on the plant input (pulse, step, sine, seeded random) or a ``kick``: an
-    instantaneous change of ``state`` by ``amplitude`` at ``t0`` (a push on the pendulum)."""
+    """A disturbance on the plant input (pulse, step, sine, seeded random), a ``kick``: an
+    instantaneous change of ``state`` by ``amplitude`` at ``t0`` (a push on the pendulum), or,
+    with ``on="output"``, a pulse/step/sine added to the measurement of ``state`` (000's
+    Simulink model disturbs the measured angle)."""
 
     kind: DistKind
     t0: float = 0.0
@@ -190,12 +237,20 @@ class Disturbance:
     amplitude: float = 0.0
     frequency: float = 0.0
     state: str | None = None
+    on: Literal["input", "output"] = "input"
 
     def __post_init__(self) -> None:
         if self.kind not in _DKIND:
             raise unknown("disturbance kind", self.kind, tuple(_DKIND))
         if self.kind == "kick" and not self.state:
             raise ParameterError("disturbance kind 'kick' needs the state it changes")
+        if self.on not in ("input", "output"):
+            raise unknown("disturbance target", str(self.on), ("input", "output"))
+        if self.on == "output":
+            if not self.state:
+                raise ParameterError("an output disturbance needs the measured state it adds to")
+            if self.kind not in ("pulse", "step", "sine"):
+                raise ParameterError(f"output disturbances are pulse, step or sine, got {self.kind!r}")
         if self.kind == "pulse" and self.t1 <= self.t0:
             raise ParameterError(f"pulse disturbance needs t1 > t0, got t0={self.t0}, t1={self.t1}")
         for f in ("t0", "t1", "amplitude", "frequency"):
@@ -314,7 +369,7 @@ class SimResult:
     u_cmd: np.ndarray
     u: np.ndarray
     mode: np.ndarray
-    metrics: dict[str, float | None]
+    metrics: dict[str, Any]
     x_final: np.ndarray = field(default_factory=lambda: np.zeros(0))
     state_units: tuple[str, ...] = ()
     input_unit: str = ""
@@ -392,8 +447,10 @@ def metrics_dict(m: np.ndarray, cfg: np.ndarray | None = None,
     ntail = float(m[L.M_TAIL_N])
     umax = float(cfg[L.U_MAX]) if cfg is not None else 0.0
     scale = umax if umax > 0 else float(m[L.M_UABS_MAX])
-    out["chatter_index"] = (float(m[L.M_TAIL_DU]) / ntail / scale) if ntail and scale > 0 else 0.0
-    out["tail_saturation_fraction"] = float(m[L.M_TAIL_SAT]) / ntail if ntail else 0.0
+    chatter = (float(m[L.M_TAIL_DU]) / ntail / scale) if ntail and scale > 0 else 0.0
+    tail_sat = float(m[L.M_TAIL_SAT]) / ntail if ntail else 0.0
+    out["chatter_index"] = chatter
+    out["tail_saturation_fraction"] = tail_sat
     na, nb = float(m[L.M_DRIFT_NA]), float(m[L.M_DRIFT_NB])
     di = int(cfg[L.DRIFT_IDX]) if cfg is not None else -1
     va = float(m[L.M_DRIFT_A]) / na if na else 0.0
@@ -409,10 +466,10 @@ def metrics_dict(m: np.ndarray, cfg: np.ndarray | None = None,
         if di >= 0 and nb and abs(vb) > DRIFT_TOL and abs(vb) >= 0.8 * abs(va):
             failed.append(f"drifts: {name} averages {vb:.3g} over the last eighth of the run "
                           f"({va:.3g} the eighth before)")
-        if out["tail_saturation_fraction"] > SAT_TOL:  # type: ignore[operator]
-            failed.append(f"saturates {100 * out['tail_saturation_fraction']:.0f} % of the last quarter")
-        if out["chatter_index"] > CHATTER_TOL:  # type: ignore[operator]
-            failed.append(f"chatters: mean |du| per sample is {100 * out['chatter_index']:.1f} % of "
+        if tail_sat > SAT_TOL:
+            failed.append(f"saturates {100 * tail_sat:.0f} % of the last quarter")
+        if chatter > CHATTER_TOL:
+            failed.append(f"chatters: mean |du| per sample is {100 * chatter:.1f} % of "
                           f"{'u_max' if umax > 0 else 'max |u|'} over the last quarter")
     out["holds"] = not failed
     out["verdict"] = "holds" if not failed else "does not hold: " + "; ".join(failed)
@@ -464,6 +521,7 @@ def pack(
     cfg[L.U_MAX] = actuator.u_max
     cfg[L.DZ_PLANT] = actuator.dead_zone
     cfg[L.DZ_COMP] = actuator.dead_zone_comp
+    cfg[L.DZ_OFFSET] = actuator.dead_zone_offset
     cfg[L.PWM_BITS] = actuator.pwm_bits
     cfg[L.V_DROP] = actuator.bridge_drop
     cfg[L.I_LIMIT] = actuator.current_limit
@@ -484,6 +542,7 @@ def pack(
             smode[i] = L.SENS_ENCODER
             spar[i, L.SP_Q] = s.quantum
             spar[i, L.SP_STD] = s.noise
+            spar[i, L.SP_OFFSET] = s.offset
         elif isinstance(s, FDVelocity):
             smode[i] = L.SENS_FD
             spar[i, L.SP_SRC] = idx(s.source, "FDVelocity.source")
@@ -506,6 +565,11 @@ def pack(
             cfg[L.IMU_BIAS_COMP] = s.bias_compensation
             cfg[L.IMU_ALPHA] = s.T / (s.T + run.dt)
             cfg[L.IMU_G] = s.g
+            cfg[L.IMU_ANGLE_OFFSET] = s.angle_offset
+            cfg[L.IMU_INC_OFFSET] = s.increment_offset
+            cfg[L.IMU_INC_SCALE] = s.increment_scale
+            cfg[L.IMU_HAS_X0] = float(s.theta0 is not None)
+            cfg[L.IMU_X0] = s.theta0 if s.theta0 is not None else 0.0
             if s.T < run.dt:
                 warnings.warn(
                     f"IMU complementary filter T = {s.T} s is shorter than the sample time "
@@ -519,9 +583,10 @@ def pack(
     dist = np.zeros((max(len(disturbances), 1), L.DIST_COLS))
     for j, d in enumerate(disturbances):
         tgt = -1.0
-        if d.kind == "kick":
+        if d.kind == "kick" or d.on == "output":
             tgt = idx(str(d.state), "disturbance.state")
-        dist[j] = [_DKIND[d.kind], d.t0, d.t1, d.amplitude, d.frequency, tgt]
+        dist[j] = [_DKIND[d.kind], d.t0, d.t1, d.amplitude, d.frequency, tgt,
+                   1.0 if d.on == "output" else 0.0]
     cfg[L.N_DIST] = len(disturbances)
     cpar, cst = controller.pack(names) if controller is not None else (np.zeros(1), np.zeros(1))
     ckind = controller.kind if controller is not None else L.C_NONE

@@ -30,7 +30,7 @@ from pendulab.plants._generated.{form} import rhs_into as _rhs_py
 from pendulab._jit import wrap
 from pendulab.controllers._kernels import controller_step
 from pendulab.layout import *  # noqa: F403
-from pendulab.sim._engine import actuate, sense
+from pendulab.sim._engine import actuate, dist_output, sense
 
 rhs = njit(cache=True, inline="always", error_model="numpy")(_rhs_py)
 NX = {nx}  # number of states (a compile-time constant for the loops)
@@ -44,7 +44,7 @@ def dist_input(t, dist, nd):
         kind = dist[j, 0]
         t0 = dist[j, 1]
         t1 = dist[j, 2]
-        if dist[j, 5] >= 0.0:
+        if dist[j, D_TARGET] >= 0.0:  # a kick or an output disturbance
             continue
         if kind == D_PULSE and t0 <= t < t1:
             d += dist[j, 3]
@@ -123,6 +123,10 @@ def advance(x, par, cfg, smode, spar, dist, ckind, cpar, cst, sst, hold, k0, nst
     for i in range(n):
         if smode[i] != SENS_IDEAL:
             ideal = False
+    has_out = False
+    for j in range(nd):
+        if dist[j, D_WHERE] == 1.0:
+            has_out = True
     u_hold = hold[0]
     u_next = hold[1]
     d_rand = hold[2]
@@ -150,6 +154,8 @@ def advance(x, par, cfg, smode, spar, dist, ckind, cpar, cst, sst, hold, k0, nst
                 y[i] = x[i]
         else:
             sense(x, xdot, cfg, smode, spar, sst, y)
+        if has_out:
+            dist_output(t, dist, nd, y)
         u_cmd, mode = controller_step(ckind, cpar, cst, y, Ts)
         u_act, sat = actuate(u_cmd, cfg)
         if ilim > 0.0:

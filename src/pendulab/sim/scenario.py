@@ -273,6 +273,20 @@ def _design_info(d, plant, at) -> dict[str, Any]:
     return info
 
 
+def _pid(c: dict, fw: tuple[str, ...], out: str, run: RunSettings, umax: float):
+    from .. import controllers as C
+
+    return C.PID(
+        Kp=_num("controller.Kp", c.get("Kp", 0.0)), Ki=_num("controller.Ki", c.get("Ki", 0.0)),
+        Kd=_num("controller.Kd", c.get("Kd", 0.0)), Tf=_num("controller.Tf", c.get("Tf", 0.0)),
+        dt=run.dt, output=out, setpoint=_num("controller.setpoint", c.get("setpoint", 0.0)),
+        umin=float(c.get("umin", -umax)), umax=float(c.get("umax", umax)),
+        wrap=bool(c.get("wrap", False)), bumpless=bool(c.get("bumpless", True)),
+        anti_windup=bool(c.get("anti_windup", True)),
+        **{k: _num(f"controller.{k}", c[k]) for k in fw if k in c},
+    )
+
+
 def _controller(data: dict, plant, run: RunSettings, actuator: Actuator):
     from .. import controllers as C
     from ..design.swingup import swingup
@@ -294,20 +308,21 @@ def _controller(data: dict, plant, run: RunSettings, actuator: Actuator):
         # regulate about the design equilibrium unless the table says otherwise
         return d.controller(run.dt if d.dt is None else None, x_ref=x_ref, wrap=c.get("wrap")), info
     if kind == "pid":
+        fw = ("error_scale", "output_scale", "dt_scale", "i_clamp", "d_clamp", "i_band", "e_dead",
+              "u_dead", "dt_quantum")
         _keys("controller.", c, {"type", "Kp", "Ki", "Kd", "Tf", "output", "setpoint", "umin",
-                                 "umax", "wrap"})
+                                 "umax", "wrap", "bumpless", "anti_windup", *fw})
         umax = actuator.u_max or math.inf
         out = c.get("output", plant.output_names[0])
         if out not in plant.state_names:
             raise ScenarioError(f"controller.output: {out!r} is not a state of {plant.kind}")
-        pid = C.PID(
-            Kp=_num("controller.Kp", c.get("Kp", 0.0)), Ki=_num("controller.Ki", c.get("Ki", 0.0)),
-            Kd=_num("controller.Kd", c.get("Kd", 0.0)), Tf=_num("controller.Tf", c.get("Tf", 0.0)),
-            dt=run.dt, output=out, setpoint=_num("controller.setpoint", c.get("setpoint", 0.0)),
-            umin=float(c.get("umin", -umax)), umax=float(c.get("umax", umax)),
-            wrap=bool(c.get("wrap", False)),
-        )
-        return pid, {"type": "pid", "Kp": pid.Kp, "Ki": pid.Ki, "Kd": pid.Kd, "Tf": pid.Tf}
+        try:
+            pid = _pid(c, fw, out, run, umax)
+        except PendulabError as exc:
+            raise ScenarioError(f"controller: {exc}") from None
+        info = {"type": "pid", "Kp": pid.Kp, "Ki": pid.Ki, "Kd": pid.Kd, "Tf": pid.Tf}
+        info.update({k: getattr(pid, k) for k in fw if k in c})
+        return pid, info
     if kind == "rst":
         _keys("controller.", c, {"type", "R", "S", "T", "output", "setpoint", "wrap"})
         out = c.get("output", plant.output_names[0])
@@ -361,7 +376,8 @@ def _sensors(data: dict, plant, run: RunSettings) -> tuple:
         args = {k: v for k, v in s.items() if k != "type"}
         try:
             if t == "encoder":
-                _keys(w, args, {"state", "ppr", "quadrature", "scale", "noise"})
+                _keys(w, args, {"state", "ppr", "quadrature", "scale", "noise", "zero_offset",
+                                "calibrated_at"})
                 out.append(Encoder(**args))
             elif t == "fd-velocity":
                 _keys(w, args, {"state", "source", "every", "T"})
@@ -371,11 +387,14 @@ def _sensors(data: dict, plant, run: RunSettings) -> tuple:
                 out.append(Gyro(**args))
             elif t == "imu":
                 _keys(w, args, {"theta", "theta_dot", "base_velocity", "base_scale", "d", "acc_noise",
-                                "gyro_noise", "gyro_bias", "bias_compensation", "T", "g"})
+                                "gyro_noise", "gyro_bias", "bias_compensation", "T", "g",
+                                "angle_offset", "increment_offset", "increment_scale", "theta0"})
                 out.append(IMU(**args))
             else:
                 raise ScenarioError(f"{w}type: unknown {t!r} (valid: encoder, fd-velocity, gyro, imu)")
-        except TypeError as exc:
+        except ScenarioError:
+            raise
+        except (PendulabError, TypeError) as exc:
             raise ScenarioError(f"{w.rstrip('.')}: {exc}") from None
     return tuple(out)
 
@@ -397,7 +416,8 @@ def parse_scenario(data: dict) -> Scenario:
             angle_limit=float(r.get("angle_limit", 0.0)), seed=int(r.get("seed", 0)),
         )
         a = data.get("actuator", {})
-        _keys("actuator.", a, {"u_max", "dead_zone", "dead_zone_comp", "pwm_bits", "bridge_drop",
+        _keys("actuator.", a, {"u_max", "dead_zone", "dead_zone_comp", "dead_zone_offset", "pwm_bits",
+                               "bridge_drop",
                                "current_limit", "motor_R", "motor_ke", "speed_state",
                                "speed_state_minus"})
         actuator = Actuator(**a)
@@ -411,7 +431,7 @@ def parse_scenario(data: dict) -> Scenario:
     dists = []
     for i, d in enumerate(data.get("disturbances", [])):
         try:
-            _keys(f"disturbances[{i}].", d, {"kind", "t0", "t1", "amplitude", "frequency", "state"})
+            _keys(f"disturbances[{i}].", d, {"kind", "t0", "t1", "amplitude", "frequency", "state", "on"})
             dists.append(Disturbance(**d))
         except (PendulabError, TypeError) as exc:
             raise ScenarioError(f"disturbances[{i}]: {exc}") from None
