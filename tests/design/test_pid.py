@@ -132,3 +132,141 @@ def test_gains_transfer_function_matches_call():
     s = complex(0.3, 2.0)
     assert tf(s) == pytest.approx(g(s))
     assert cmath.isfinite(g(s))
+
+
+# ------------------------------------------------------------------ balanced pid-tune
+def _lag(n: int) -> tuple[list[float], list[float]]:
+    den = [1.0]
+    for _ in range(n):
+        den = list(np.convolve(den, [1.0, 1.0]))
+    return [1.0], den
+
+
+BALANCE_PLANTS = {
+    **{f"1/(s+1)^{n}": _lag(n) for n in (1, 2, 3, 4)},
+    "1/(s(s+1))": ([1.0], [1.0, 1.0, 0.0]),  # an integrator with a lag
+    "1/(s-1)": ([1.0], [1.0, -1.0]),  # first-order unstable
+    "002 eq. (40)": SEED_002_PLANT,  # no PI stabilizes it
+}
+BALANCE_CASES = [(p, k) for p in BALANCE_PLANTS for k in ("PI", "PID")
+                 if not (p == "002 eq. (40)" and k == "PI")]
+
+
+def _window(den) -> tuple[float, float]:
+    """pid_tune's documented crossover window [w_ref/100, 10 w_ref]."""
+    poles = np.roots(den)
+    mags = np.abs(poles[np.abs(poles) > 1e-9])
+    w = float(np.exp(np.mean(np.log(mags)))) if mags.size else 1.0
+    unstable = [abs(p) for p in poles if p.real >= 0 and abs(p) > 1e-9]
+    if unstable:
+        w = max(w, 2.0 * max(unstable))
+    return w / 100.0, 10.0 * w
+
+
+def _unit(kind, x, r, N):
+    return (1 + 1 / (1j * x)) if kind == "PI" else (1 + 1 / (1j * r * x) + 1j * x / (1 + 1j * x / N))
+
+
+def _every_member(num, den, kind, pm, wcs, ratios, N) -> np.ndarray:
+    """(Kp, Ki, Kd, Tf) rows of every controller Kp(1 + 1/(Ti s) + Td s/(Td s/N + 1)) of the
+    type, any Ti/Td, with |L(j wc)| = 1 and angle L(j wc) = -180 + pm, on every branch."""
+    out = []
+    x = np.geomspace(1e-4, 1e4, 6001)
+    G = np.polyval(num, 1j * wcs) / np.polyval(den, 1j * wcs)
+    for r in ratios:
+        ph = np.degrees(np.angle(_unit(kind, x, r, N)))
+        for sign in (1.0, -1.0):
+            need = np.degrees(np.angle(-np.exp(1j * np.radians(pm)) / (sign * G)))
+            d = ph[None, :] - need[:, None]
+            i, k = np.nonzero((np.sign(d[:, :-1]) != np.sign(d[:, 1:])) & (np.abs(d[:, :-1]) < 90))
+            t = d[i, k] / (d[i, k] - d[i, k + 1])
+            xi = np.exp(np.log(x[k]) + t * np.log(x[k + 1] / x[k]))
+            Kp = sign / (np.abs(G[i]) * np.abs(_unit(kind, xi, r, N)))
+            if kind == "PI":
+                out.append(np.column_stack([Kp, Kp * wcs[i] / xi, 0 * Kp, 0 * Kp]))
+            else:
+                Td = xi / wcs[i]
+                out.append(np.column_stack([Kp, Kp / (r * Td), Kp * Td, Td / N]))
+    return np.vstack(out)
+
+
+def _phase_margin_is(num, den, g: np.ndarray, pm: float) -> np.ndarray:
+    """One gain crossover, and its phase margin within 1 degree of pm (frequency grid)."""
+    w = np.geomspace(1e-6, 1e6, 3000)
+    s = 1j * w[None, :]
+    Kp, Ki, Kd, Tf = (g[:, i:i + 1] for i in range(4))
+    L = (Kp + Ki / s + Kd * s / (Tf * s + 1)) * (np.polyval(num, 1j * w) / np.polyval(den, 1j * w))
+    above = np.abs(L) > 1
+    flips = above[:, 1:] != above[:, :-1]
+    k = np.argmax(flips, axis=1)
+    margin = np.degrees(np.angle(-L[np.arange(len(g)), k]))
+    return (flips.sum(axis=1) == 1) & (np.abs(np.abs(margin) - pm) < 1.0)
+
+
+def _settling_times(num, den, g: np.ndarray, band: float = 0.02) -> np.ndarray:
+    """2 % settling time of the reference step of every row of g, from poles and residues."""
+    rows = []
+    for Kp, Ki, Kd, Tf in g:
+        nc = np.array([Kp * Tf + Kd, Kp + Ki * Tf, Ki])
+        dc = np.array([Tf, 1.0, 0.0])
+        n = np.polymul(nc, num)
+        rows.append((n, np.polyadd(np.polymul(dc, den), n)))
+    n_ = np.array([np.pad(a, (len(b) - len(a), 0)) for a, b in rows])
+    d_ = np.array([b for _, b in rows])
+    lead = np.where(d_[:, 0] != 0, 0, 1)  # PI: Tf = Kd = 0 leaves a zero leading term
+    d_, n_ = d_[:, lead[0]:], n_[:, lead[0]:]
+    m = d_.shape[1] - 1
+    comp = np.zeros((len(g), m, m))
+    comp[:, 0, :] = -d_[:, 1:] / d_[:, :1]
+    comp[:, np.arange(1, m), np.arange(m - 1)] = 1.0
+    p = np.linalg.eigvals(comp)
+    stable = np.all(p.real < 0, axis=1)
+    p = np.where(stable[:, None], p, -1.0 - np.arange(m))  # dummies, discarded below
+    yf = n_[:, -1] / d_[:, -1]
+
+    def horner(c, z):
+        y = np.zeros(z.shape, complex)
+        for j in range(c.shape[1]):
+            y = y * z + c[:, j:j + 1]
+        return y
+
+    dd = horner(d_[:, :-1] * np.arange(m, 0, -1), p)
+    res = horner(n_, p) / (p * dd)
+    lo, hi = 1e-4 / np.max(-p.real, axis=1), 60 / np.min(-p.real, axis=1)
+    t = np.hstack([np.zeros((len(g), 1)), np.geomspace(lo, hi, 2000, axis=1)])
+    y = yf[:, None] + np.einsum("ktn,kn->kt", np.exp(t[:, :, None] * p[:, None, :]), res).real
+    out = np.abs(y - yf[:, None]) > band * np.abs(yf)[:, None]
+    last = out.shape[1] - 1 - np.argmax(out[:, ::-1], axis=1)
+    ts = np.where(out.any(axis=1), t[np.arange(len(g)), np.minimum(last + 1, out.shape[1] - 1)], 0.0)
+    return np.where(stable & np.all(np.abs(dd) > 1e-9, axis=1), ts, np.inf)
+
+
+@pytest.mark.parametrize(("plant", "kind"), BALANCE_CASES)
+def test_pid_tune_settles_within_1_3x_of_the_best_design_with_the_same_margin(plant, kind):
+    """Brute force: every PI (every PID of any Ti/Td with the tuned derivative filter) whose
+    phase margin is the same 60 degrees, crossovers on a fine grid over the tuner's window; the
+    tuned design's 2 % settling time must be within 1.3x of the fastest of them."""
+    num, den = (np.asarray(a, float) for a in BALANCE_PLANTS[plant])
+    d = pid_tune((num, den), kind=kind, phase_margin=60.0)
+    N = d.extra["filter_ratio"] or 10.0
+    lo, hi = _window(den)
+    wcs = np.geomspace(lo, hi, 240 if kind == "PI" else 80)
+    ratios = [None] if kind == "PI" else np.geomspace(0.5, 200.0, 12)
+    family = _every_member(num, den, kind, 60.0, wcs, ratios, N)
+    family = family[_phase_margin_is(num, den, family, 60.0)]
+    best = float(np.min(_settling_times(num, den, family)))
+    g = d.gains
+    tuned = float(_settling_times(num, den, np.array([[g.Kp, g.Ki, g.Kd, g.Tf]]))[0])
+    assert tuned == pytest.approx(d.stepinfo.SettlingTime, rel=0.01)  # two methods agree
+    assert abs(d.margins.phase_margin - 60.0) < 0.5
+    assert tuned <= 1.3 * best, (plant, kind, tuned, best)
+
+
+def test_pid_tune_pi_on_a_third_order_lag_leaves_no_slow_integral_pole():
+    """The issue's case: the old tuner settled in 60 s; the slowest pole is no longer ~Ki/Kp."""
+    d = pid_tune(control.tf([1.0], [1.0, 3.0, 3.0, 1.0]), kind="PI")
+    assert d.stepinfo.SettlingTime < 12.0
+    assert np.max(d.closed_loop_poles.real) < -0.2
+    # MATLAB's pidtune documents Kp = 1.14, Ki = 0.454 at 0.52 rad/s for this plant (same PM):
+    # pendulab's choice is a little slower in crossover and settles faster
+    assert 0.3 < d.crossover < 0.6

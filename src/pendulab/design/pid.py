@@ -27,8 +27,10 @@ Three designs:
   closed-loop pole exactly at :math:`s_1`; the other poles are wherever they land, so the
   result reports them and whether the loop is stable.
 * :func:`pid_tune` — like MATLAB ``pidtune``: a target phase margin (default 60°) at a
-  crossover :math:`\\omega_c` either given or chosen from the plant; only stabilizing designs
-  (checked on the closed-loop poles) are returned.
+  crossover :math:`\\omega_c` either given or chosen by balancing speed against robustness:
+  of all the designs with the target margin (crossovers over a window, Ti/Td ratios), the one
+  whose reference step settles fastest, ties broken by load-disturbance rejection; only
+  stabilizing designs (checked on the closed-loop poles) are returned.
 * :func:`pid_spec` — numerical tuning (Nelder–Mead) to an overshoot and settling time,
   reporting whether the specs were met on the exact step response.
 """
@@ -369,8 +371,17 @@ def pid_analytic(
 
 
 # ---------------------------------------------------------------------------- pid-tune
-def _unit_controller(kind: str, x: float, alpha: float, N: float) -> complex:
-    """``C(jωc)/Kp`` with ``x = ωc·Td`` (PID/PD) or ``x = ωc·Ti`` (PI)."""
+#: Ti/Td ratios the tuner tries when none is given (Ziegler–Nichols' 4 among them)
+_TI_TD_RATIOS = (1.0, 1.5, 2.0, 3.0, 4.0, 6.0, 8.0, 12.0, 16.0, 24.0, 32.0, 48.0, 64.0, 100.0)
+#: crossover window, relative to the reference frequency, and grid points per decade
+_WINDOW = (1e-2, 10.0)
+_PER_DECADE = 20
+#: designs this close to the fastest reference settling compete on disturbance rejection
+_SETTLING_SLACK = 1.10
+
+
+def _unit_controller(kind: str, x: Any, alpha: float, N: float) -> Any:
+    """``C(jωc)/Kp`` with ``x = ωc·Td`` (PID/PD) or ``x = ωc·Ti`` (PI); *x* may be an array."""
     j = 1j
     if kind == "PI":
         return 1.0 + 1.0 / (j * x)
@@ -384,17 +395,31 @@ def _wrap(deg: float) -> float:
     return 180.0 if w == -180.0 else w
 
 
+def _gains_of(kind: str, Kp: float, x: float, wc: float, alpha: float, N: float) -> PIDGains:
+    """The gains of ``Kp (1 + 1/(Ti s) + Td s/(Td s/N + 1))`` with ``x = ωc Td`` (``ωc Ti``, PI)."""
+    if kind == "PI":
+        return PIDGains(Kp=Kp, Ki=Kp / (x / wc))
+    Td = x / wc
+    if kind == "PD":
+        return PIDGains(Kp=Kp, Kd=Kp * Td, Tf=Td / N)
+    return PIDGains(Kp=Kp, Ki=Kp / (alpha * Td), Kd=Kp * Td, Tf=Td / N)
+
+
 def _tune_at(
     ng, dg, wc: float, pm: float, kind: str, alpha: float, N: float
 ) -> PIDGains | None:
+    """The controller of the family with ``|CG(jωc)| = 1`` and ``∠CG(jωc) = −180° + pm``.
+
+    The phase ``C`` must add is met at the smallest ``x`` (least derivative action) by Brent's
+    method; a negative ``Kp`` supplies 180° when the plant needs it (tried second).
+    """
     # a complex scalar (numpy's stubs type polyval as returning an array)
     Gw = cast(complex, np.polyval(ng, 1j * wc) / np.polyval(dg, 1j * wc))
     if not np.isfinite(Gw) or Gw == 0:
         return None
     need = _wrap(-180.0 + pm - math.degrees(cmath.phase(Gw)))  # phase C must add
     xs = np.logspace(-3, 3, 2001)
-    ph = np.degrees(np.angle([_unit_controller(kind, x, alpha, N) for x in xs]))
-    best = None
+    ph = np.degrees(np.angle(_unit_controller(kind, xs, alpha, N)))
     for sign in (1.0, -1.0):
         target = _wrap(need - (0.0 if sign > 0 else 180.0))
         diff = ph - target
@@ -410,19 +435,165 @@ def _tune_at(
 
         a, b = math.log10(xs[k]), math.log10(xs[k + 1])
         x = 10 ** (brentq(f, a, b) if f(a) * f(b) < 0 else a)
-        c0 = _unit_controller(kind, x, alpha, N)
-        Kp = sign / (abs(Gw) * abs(c0))
-        if kind == "PI":
-            Ti = x / wc
-            best = PIDGains(Kp=Kp, Ki=Kp / Ti)
-        elif kind == "PD":
-            Td = x / wc
-            best = PIDGains(Kp=Kp, Kd=Kp * Td, Tf=Td / N)
-        else:
-            Td = x / wc
-            best = PIDGains(Kp=Kp, Ki=Kp / (alpha * Td), Kd=Kp * Td, Tf=Td / N)
-        break
-    return best
+        Kp = sign / (abs(Gw) * abs(_unit_controller(kind, x, alpha, N)))
+        return _gains_of(kind, Kp, x, wc, alpha, N)
+    return None
+
+
+def _family(ng, dg, wcs: np.ndarray, pm: float, kind: str, alpha: float, N: float) -> np.ndarray:
+    """:func:`_tune_at` for every crossover in *wcs* at once, on a phase table.
+
+    Returns an array ``(len(wcs), 4)`` of ``Kp, Ki, Kd, Tf`` (NaN rows where the family has no
+    member): the same branch choice as :func:`_tune_at`, with ``x`` interpolated in a 4001-point
+    table instead of solved exactly (phase error below 0.01°); the design finally returned is
+    recomputed exactly by :func:`_tune_at`.
+    """
+    out = np.full((wcs.size, 4), np.nan)
+    xs = np.logspace(-3, 3, 4001)
+    cx = _unit_controller(kind, xs, alpha, N)
+    ph = np.degrees(np.angle(cx))
+    Gw = np.polyval(ng, 1j * wcs) / np.polyval(dg, 1j * wcs)
+    ok = np.isfinite(Gw) & (Gw != 0)
+    need = (-180.0 + pm - np.degrees(np.angle(Gw)) + 180.0) % 360.0 - 180.0
+    done = ~ok
+    for sign in (1.0, -1.0):
+        target = (need - (0.0 if sign > 0 else 180.0) + 180.0) % 360.0 - 180.0
+        d = ph[None, :] - target[:, None]
+        cross = np.sign(d[:, :-1]) * np.sign(d[:, 1:]) <= 0
+        has = cross.any(axis=1) & ~done
+        k = np.argmax(cross, axis=1)
+        rows = np.nonzero(has)[0]
+        for i in rows:
+            ki = int(k[i])
+            d0, d1 = d[i, ki], d[i, ki + 1]
+            t = 0.0 if d0 == d1 else d0 / (d0 - d1)
+            lx = math.log(xs[ki]) + t * (math.log(xs[ki + 1]) - math.log(xs[ki]))
+            x = math.exp(lx)
+            Kp = sign / (abs(Gw[i]) * abs(_unit_controller(kind, x, alpha, N)))
+            g = _gains_of(kind, Kp, x, float(wcs[i]), alpha, N)
+            out[i] = (g.Kp, g.Ki, g.Kd, g.Tf)
+        done |= has
+    return out
+
+
+def _polyval_rows(c: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """Row-wise Horner: ``c[k]`` (highest power first) evaluated at every ``x[k, :]``."""
+    y = np.zeros(x.shape, dtype=complex)
+    for j in range(c.shape[1]):
+        y = y * x + c[:, j : j + 1]
+    return y
+
+
+def _settling_rows(num: np.ndarray, den: np.ndarray, band: float, *, of: str) -> np.ndarray:
+    """2 % settling time of the step response of each ``num[k]/den[k]``, from poles and residues.
+
+    ``of="final"``: the band is ``band |y(∞)|`` about the final value (reference tracking);
+    ``of="peak"``: ``band`` times the largest deviation from the final value (a load
+    disturbance, whose final value is 0 with integral action). The response is evaluated
+    exactly, ``y(t) = y(∞) + Σ r_i e^{p_i t}``, on a logarithmic time grid from well before the
+    fastest mode to when the slowest has decayed by e⁻⁴⁰; the last band crossing is
+    interpolated. ``inf`` for an unstable row, a (nearly) repeated pole (residues undefined) or
+    a row whose den has a zero leading coefficient.
+    """
+    K, n1 = den.shape
+    out = np.full(K, np.inf)
+    lead = den[:, 0]
+    ok = lead != 0
+    if n1 < 2 or not ok.any():
+        return out
+    c = den[ok] / lead[ok, None]
+    m = n1 - 1
+    comp = np.zeros((c.shape[0], m, m))
+    comp[:, 0, :] = -c[:, 1:]
+    if m > 1:
+        comp[:, np.arange(1, m), np.arange(m - 1)] = 1.0
+    p = np.linalg.eigvals(comp)
+    dd = _polyval_rows(_derivative_rows(c), p)
+    scale = np.maximum(1.0, np.abs(p)) ** max(m - 1, 0)
+    good = np.all(p.real < -1e-9 * np.maximum(1.0, np.abs(p)), axis=1)
+    good &= np.all(np.abs(dd) > 1e-9 * scale, axis=1)
+    nm = num[ok] / lead[ok, None]
+    yinf = (nm[:, -1] / c[:, -1]).real
+    res = _polyval_rows(nm, p) / (p * dd)
+    fast = np.max(-p.real, axis=1)
+    slow = np.min(-p.real, axis=1)
+    fast = np.where(good, fast, 1.0)
+    slow = np.where(good, slow, 1.0)
+    u = np.geomspace(1.0, 1e5, 1200)[None, :]  # normalized, then mapped per row
+    t0, t1 = 1e-3 / fast, 40.0 / slow
+    t = np.concatenate([np.zeros((c.shape[0], 1)),
+                        t0[:, None] * (t1 / t0)[:, None] ** (np.log(u) / np.log(1e5))], axis=1)
+    y = yinf[:, None] + np.einsum("ktn,kn->kt", np.exp(t[:, :, None] * p[:, None, :]), res).real
+    dev = np.abs(y - yinf[:, None])
+    ref = np.abs(yinf) if of == "final" else dev.max(axis=1)
+    thr = band * ref
+    above = dev > thr[:, None]
+    any_above = above.any(axis=1)
+    last = above.shape[1] - 1 - np.argmax(above[:, ::-1], axis=1)
+    settled = last < above.shape[1] - 1
+    r = np.arange(c.shape[0])
+    k = np.minimum(last, above.shape[1] - 2)
+    lo, hi = dev[r, k] - thr, dev[r, k + 1] - thr
+    ts = t[r, k] + (t[r, k + 1] - t[r, k]) * lo / np.where(lo - hi == 0, 1.0, lo - hi)
+    ts = np.where(any_above, np.where(settled, ts, np.inf), 0.0)
+    ts = np.where(good & (ref > 0) & np.isfinite(ref), ts, np.inf if of == "final" else 0.0)
+    ts = np.where(good, ts, np.inf)
+    out[np.nonzero(ok)[0]] = ts
+    return out
+
+
+def _derivative_rows(c: np.ndarray) -> np.ndarray:
+    """Coefficients of the derivative of each row polynomial (highest power first)."""
+    n = c.shape[1] - 1
+    return c[:, :-1] * np.arange(n, 0, -1)[None, :]
+
+
+def _rank(ng, dg, rows: np.ndarray, pm: float, band: float) -> list[tuple[float, float, int]]:
+    """``(reference settling, disturbance settling, row)`` of every usable design in *rows*.
+
+    Usable: finite gains, a stable closed loop and one gain crossover whose phase margin is
+    within 1° of *pm* (measured on a frequency grid).
+    """
+    good = np.nonzero(np.all(np.isfinite(rows), axis=1))[0]
+    if good.size == 0:
+        return []
+    w = np.logspace(-6, 6, 2400)
+    Gw = np.polyval(ng, 1j * w) / np.polyval(dg, 1j * w)
+    Kp, Ki, Kd, Tf = (rows[good, i][:, None] for i in range(4))
+    s = 1j * w[None, :]
+    L = (Kp + Ki / s + Kd * s / (Tf * s + 1.0)) * Gw[None, :]
+    m = np.abs(L) > 1.0
+    flips = m[:, 1:] != m[:, :-1]
+    k = np.argmax(flips, axis=1)
+    r = np.arange(good.size)
+    pm_k = np.degrees(np.angle(-L[r, k]))
+    tol = 1.0 + np.abs(np.degrees(np.angle(L[r, k + 1] / L[r, k])))
+    keep = good[(flips.sum(axis=1) == 1) & (np.abs(pm_k - pm) <= tol)]
+    if keep.size == 0:
+        return []
+    # closed-loop polynomials, all of one length (the structure is the same for every row)
+    polys = [PIDGains(*(float(v) for v in rows[i])).polynomials() for i in keep]
+    n_den = max(np.convolve(dc, dg).size for _, dc in polys)
+    n_num = max(np.convolve(nc, ng).size for nc, _ in polys)
+    n1 = max(n_den, n_num)
+
+    def pad(a: np.ndarray) -> np.ndarray:
+        return np.pad(a, (n1 - a.size, 0))
+
+    num_r = np.array([pad(np.convolve(nc, ng)) for nc, _ in polys])
+    num_d = np.array([pad(np.convolve(dc, ng)) for _, dc in polys])
+    den = np.array([pad(np.convolve(dc, dg)) for _, dc in polys]) + num_r
+    tr = _settling_rows(num_r, den, band, of="final")
+    td = _settling_rows(num_d, den, band, of="peak")
+    return [(float(a), float(b), int(i)) for a, b, i in zip(tr, td, keep, strict=True)
+            if math.isfinite(a)]
+
+
+def _choose(ranked: list[tuple[float, float, int]]) -> tuple[float, float, int]:
+    """Fastest reference settling; among designs within 10 % of it, fastest disturbance rejection."""
+    best = min(r[0] for r in ranked)
+    pool = [r for r in ranked if r[0] <= _SETTLING_SLACK * best]
+    return min(pool, key=lambda r: (r[1], r[0]))
 
 
 def pid_tune(
@@ -431,23 +602,45 @@ def pid_tune(
     kind: ControllerType = "PID",
     phase_margin: float = 60.0,
     crossover: float | None = None,
-    ti_td_ratio: float = 4.0,
+    ti_td_ratio: float | None = None,
     filter_ratio: float = 10.0,
 ) -> PIDDesign:
-    """Frequency-domain tuning to a phase margin at a crossover (like MATLAB ``pidtune``).
+    """Frequency-domain tuning to a phase margin, balancing speed against robustness.
 
     The controller is written :math:`K_p\\,(1 + 1/(T_i s) + T_d s/(T_d s/N + 1))` with
-    :math:`T_i = r\\,T_d` (``ti_td_ratio``, Ziegler–Nichols' 4) and :math:`N` = ``filter_ratio``,
-    so that two real unknowns :math:`(K_p, T_d)` meet the two conditions
-    :math:`|C G(j\\omega_c)| = 1`, :math:`\\angle C G(j\\omega_c) = -180° + PM`
-    (a negative :math:`K_p` supplies 180° when the plant needs it). PI: :math:`(K_p, T_i)`;
-    PD: :math:`(K_p, T_d)`.
+    :math:`T_i = r\\,T_d` and :math:`N` = ``filter_ratio``. At a crossover :math:`\\omega_c`
+    the two conditions :math:`|C G(j\\omega_c)| = 1`, :math:`\\angle C G(j\\omega_c) = -180° + PM`
+    fix :math:`(K_p, T_d)` (PI: :math:`(K_p, T_i)`; PD: :math:`(K_p, T_d)`); a negative
+    :math:`K_p` supplies 180° when the plant needs it. Every design of this family has the
+    target robustness; they differ in speed.
 
-    Crossover choice when *crossover* is None: candidates on a logarithmic grid are kept if the
-    closed loop is stable (poles) and the achieved phase margin (re-measured) is within 1° of
-    the target at a single gain crossover; the one nearest (in log) to the reference frequency
-    :math:`\\omega_{ref}` is returned, with :math:`\\omega_{ref}` = geometric mean of the
-    nonzero plant pole magnitudes, raised to at least twice the largest unstable-pole magnitude.
+    How the design is chosen (like MATLAB ``pidtune``, which for a given phase margin balances
+    reference tracking against disturbance rejection): every crossover of a logarithmic grid
+    over :math:`[\\omega_{ref}/100,\\ 10\\,\\omega_{ref}]` (20 per decade) and, for a PID, every
+    ratio :math:`r` of ``_TI_TD_RATIOS`` (1 … 100) is designed; those whose closed loop is stable
+    and whose single gain crossover has the target phase margin (within 1°) are kept. Among
+    them the fastest 2 % settling of a reference step wins; designs within 10 % of it compete
+    on the settling of a step load disturbance at the plant input. So the crossover is never
+    pushed so high that the integral action collapses into a slow closed-loop pole (that pole
+    would set the settling time), and never kept so low that the loop is sluggish.
+    :math:`\\omega_{ref}` is the geometric mean of the nonzero plant pole magnitudes, raised to
+    at least twice the largest unstable-pole magnitude: the window reaches a decade beyond the
+    plant's own dynamics, no further (a plant with no high-frequency limit of its own, such as
+    a first-order lag, gets the window's top crossover).
+
+    Parameters
+    ----------
+    plant : control.TransferFunction, control.StateSpace (SISO) or (num, den)
+    kind : {"PID", "PI", "PD"}
+    phase_margin : float
+        Target phase margin, degrees (0, 90).
+    crossover : float, optional
+        Design at this crossover (rad/s) instead of choosing one.
+    ti_td_ratio : float, optional
+        Fix :math:`r = T_i/T_d` (Ziegler–Nichols: 4) instead of choosing it (PID only).
+    filter_ratio : float
+        :math:`N`, the derivative filter :math:`T_f = T_d/N`; widened (×2, ×5, ×10) only when
+        no design meets the phase margin (a filter N = 10 caps the phase lead near 55°).
 
     Raises
     ------
@@ -457,16 +650,35 @@ def pid_tune(
     kind = _check_type(kind)
     if not 0.0 < phase_margin < 90.0:
         raise ParameterError(f"phase_margin must be in (0, 90) degrees, got {phase_margin}")
-    if ti_td_ratio <= 0 or filter_ratio <= 1:
+    if (ti_td_ratio is not None and ti_td_ratio <= 0) or filter_ratio <= 1:
         raise ParameterError("ti_td_ratio must be > 0 and filter_ratio (N) > 1")
+    if crossover is not None and not (math.isfinite(crossover) and crossover > 0):
+        raise ParameterError(f"crossover must be a positive frequency in rad/s, got {crossover}")
     ng, dg = _plant_polys(plant)
+    band = 0.02
+    ratios: tuple[float, ...] = (
+        (4.0,) if kind != "PID" else ((float(ti_td_ratio),) if ti_td_ratio else _TI_TD_RATIOS))
+    # a derivative filter N = 10 caps the phase lead near 55°; widen it only if needed
+    filters = (filter_ratio,) if kind == "PI" else (filter_ratio, 2 * filter_ratio,
+                                                     5 * filter_ratio, 10 * filter_ratio)
+    poles = np.roots(dg)
+    mags = np.abs(poles[np.abs(poles) > 1e-9])
+    w_ref = float(np.exp(np.mean(np.log(mags)))) if mags.size else 1.0
+    unstable = [abs(p) for p in poles if p.real >= 0 and abs(p) > 1e-9]
+    if unstable:
+        w_ref = max(w_ref, 2.0 * max(unstable))
+    lo, hi = (w_ref * _WINDOW[0], w_ref * _WINDOW[1])
+    if crossover is not None:
+        grid = np.array([float(crossover)])
+    else:
+        n = int(round(_PER_DECADE * math.log10(hi / lo))) + 1
+        grid = np.geomspace(lo, hi, n)
 
-    def candidate(wc: float, N: float) -> PIDDesign | None:
-        g = _tune_at(ng, dg, wc, phase_margin, kind, ti_td_ratio, N)
+    def verified(wc: float, r: float, N: float) -> PIDDesign | None:
+        g = _tune_at(ng, dg, wc, phase_margin, kind, r, N)
         if g is None:
             return None
-        poles = closed_loop_poles(g, plant)
-        if not all(pole_is_stable(complex(p), 0.0) for p in poles):
+        if not all(pole_is_stable(complex(p), 0.0) for p in closed_loop_poles(g, plant)):
             return None
         m = stability_margins(_loop_tf(g, ng, dg))
         if not m.closed_loop_stable or len(m.gain_crossovers) != 1:
@@ -475,40 +687,38 @@ def pid_tune(
             return None
         return _evaluate(g, plant, "pid-tune", crossover=wc)
 
-    # a derivative filter N = 10 caps the phase lead near 55°; widen it only if needed
-    ratios = (filter_ratio,) if kind == "PI" else (filter_ratio, 2 * filter_ratio,
-                                                     5 * filter_ratio, 10 * filter_ratio)
-    if crossover is not None:
-        if not (math.isfinite(crossover) and crossover > 0):
-            raise ParameterError(f"crossover must be a positive frequency in rad/s, got {crossover}")
-        for N in ratios:
-            d = candidate(float(crossover), N)
+    for N in filters:
+        rows, meta = [], []
+        for r in ratios:
+            fam = _family(ng, dg, grid, phase_margin, kind, r, N)
+            rows.append(fam)
+            meta += [(float(w), r) for w in grid]
+        ranked = _rank(ng, dg, np.vstack(rows), phase_margin, band)
+        while ranked:
+            tr, td, i = _choose(ranked)
+            wc, r = meta[i]
+            d = verified(wc, r, N)
             if d is not None:
-                return replace(
-                    d, message=f"{kind}: PM {phase_margin:g}° at {crossover:g} rad/s (given)"
-                )
+                where = (f"at {wc:g} rad/s (given)" if crossover is not None else
+                         f"at crossover {wc:.4g} rad/s (window {lo:.3g}..{hi:.3g} rad/s)")
+                shape = (f", Ti/Td = {r:g}" if kind == "PID" else "") + (
+                    f", derivative filter N = {N:g}" if kind != "PI" else "")
+                extra = {"ti_td_ratio": r if kind == "PID" else None,
+                         "filter_ratio": N if kind != "PI" else None, "window": (lo, hi),
+                         "reference_frequency": w_ref, "settling_reference": tr,
+                         "settling_disturbance": td}
+                return replace(d, extra=extra, message=(
+                    f"{kind}: PM {phase_margin:g}° {where}{shape}; 2 % settling {tr:.4g} s "
+                    f"(reference step), {td:.4g} s (load disturbance)"))
+            ranked = [x for x in ranked if x[2] != i]  # the table was off: drop it, try again
+    if crossover is not None:
         raise DesignError(
             f"no stabilizing {kind} reaches a {phase_margin:g}° phase margin at "
             f"crossover {crossover:g} rad/s; try another --crossover or omit it"
         )
-    poles = np.roots(dg)
-    mags = np.abs(poles[np.abs(poles) > 1e-9])
-    w_ref = float(np.exp(np.mean(np.log(mags)))) if mags.size else 1.0
-    unstable = [abs(p) for p in poles if p.real >= 0 and abs(p) > 1e-9]
-    if unstable:
-        w_ref = max(w_ref, 2.0 * max(unstable))
-    grid = w_ref * np.logspace(-2, 2, 81)
-    order = np.argsort(np.abs(np.log(grid / w_ref)))
-    for N in ratios:
-        for i in order:
-            d = candidate(float(grid[i]), N)
-            if d is not None:
-                return replace(d, message=(
-                    f"{kind}: PM {phase_margin:g}° at crossover {grid[i]:.4g} rad/s "
-                    f"(reference {w_ref:.4g} rad/s, derivative filter N = {N:g})"))
     raise DesignError(
         f"no stabilizing {kind} controller with a {phase_margin:g}° phase margin was found for "
-        f"crossovers {grid[0]:.3g}..{grid[-1]:.3g} rad/s; try --type PID, a smaller "
+        f"crossovers {lo:.3g}..{hi:.3g} rad/s; try --type PID, a smaller "
         "--phase-margin or an explicit --crossover"
     )
 
