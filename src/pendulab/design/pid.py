@@ -513,12 +513,15 @@ def _settling_rows(num: np.ndarray, den: np.ndarray, band: float, *, of: str) ->
     good = np.all(p.real < -1e-9 * np.maximum(1.0, np.abs(p)), axis=1)
     good &= np.all(np.abs(dd) > 1e-9 * scale, axis=1)
     nm = num[ok] / lead[ok, None]
-    yinf = (nm[:, -1] / c[:, -1]).real
-    res = _polyval_rows(nm, p) / (p * dd)
+    with np.errstate(divide="ignore", invalid="ignore"):  # pole at 0: rejected by `good`
+        yinf = np.where(good, (nm[:, -1] / c[:, -1]).real, 0.0)
+        res = _polyval_rows(nm, p) / (p * dd)
     fast = np.max(-p.real, axis=1)
     slow = np.min(-p.real, axis=1)
     fast = np.where(good, fast, 1.0)
     slow = np.where(good, slow, 1.0)
+    p = np.where(good[:, None], p, -1.0)  # rows already rejected: keep exp() finite
+    res = np.where(good[:, None], res, 0.0)
     u = np.geomspace(1.0, 1e5, 1200)[None, :]  # normalized, then mapped per row
     t0, t1 = 1e-3 / fast, 40.0 / slow
     t = np.concatenate([np.zeros((c.shape[0], 1)),
@@ -668,49 +671,60 @@ def pid_tune(
     if unstable:
         w_ref = max(w_ref, 2.0 * max(unstable))
     lo, hi = (w_ref * _WINDOW[0], w_ref * _WINDOW[1])
+    ng = _trim_leading(ng, w_ref)
+    # design in the time unit 1/w_ref (s = w_ref·s'): every coefficient O(1), whatever the
+    # plant's frequency scale (000's eq. 184 has coefficients up to 1e7)
+    # and in a gain unit that makes both polynomials O(1): G(w_ref s') = kappa ng1/dg1
+    ng1, dg1 = _time_scaled(ng, w_ref), _time_scaled(dg, w_ref)
+    kappa = float(np.max(np.abs(ng1)) / np.max(np.abs(dg1)))
+    ng1, dg1 = ng1 / np.max(np.abs(ng1)), dg1 / np.max(np.abs(dg1))
     if crossover is not None:
-        grid = np.array([float(crossover)])
+        grid = np.array([float(crossover) / w_ref])
     else:
         n = int(round(_PER_DECADE * math.log10(hi / lo))) + 1
-        grid = np.geomspace(lo, hi, n)
+        grid = np.geomspace(_WINDOW[0], _WINDOW[1], n)
 
     def verified(wc: float, r: float, N: float) -> PIDDesign | None:
-        g = _tune_at(ng, dg, wc, phase_margin, kind, r, N)
+        g = _tune_at(ng1, dg1, wc, phase_margin, kind, r, N)
         if g is None:
             return None
-        if not all(pole_is_stable(complex(p), 0.0) for p in closed_loop_poles(g, plant)):
+        if not all(pole_is_stable(complex(p), 0.0) for p in closed_loop_poles(g, (ng1, dg1))):
             return None
-        m = stability_margins(_loop_tf(g, ng, dg))
+        m = stability_margins(_loop_tf(g, ng1, dg1))
         if not m.closed_loop_stable or len(m.gain_crossovers) != 1:
             return None
         if abs(m.phase_margin - phase_margin) > 1.0:
             return None
-        return _evaluate(g, plant, "pid-tune", crossover=wc)
+        return _evaluate(g, (ng1, dg1), "pid-tune", crossover=wc)
 
     for N in filters:
         rows, meta = [], []
         for r in ratios:
-            fam = _family(ng, dg, grid, phase_margin, kind, r, N)
-            rows.append(fam)
+            rows.append(_family(ng1, dg1, grid, phase_margin, kind, r, N))
             meta += [(float(w), r) for w in grid]
-        ranked = _rank(ng, dg, np.vstack(rows), phase_margin, band)
-        while ranked:
+        ranked = _rank(ng1, dg1, np.vstack(rows), phase_margin, band)
+        for _attempt in range(8):  # the table's pick is re-derived exactly and re-checked
+            if not ranked:
+                break
             tr, td, i = _choose(ranked)
             wc, r = meta[i]
             d = verified(wc, r, N)
-            if d is not None:
-                where = (f"at {wc:g} rad/s (given)" if crossover is not None else
-                         f"at crossover {wc:.4g} rad/s (window {lo:.3g}..{hi:.3g} rad/s)")
-                shape = (f", Ti/Td = {r:g}" if kind == "PID" else "") + (
-                    f", derivative filter N = {N:g}" if kind != "PI" else "")
-                extra = {"ti_td_ratio": r if kind == "PID" else None,
-                         "filter_ratio": N if kind != "PI" else None, "window": (lo, hi),
-                         "reference_frequency": w_ref, "settling_reference": tr,
-                         "settling_disturbance": td}
-                return replace(d, extra=extra, message=(
-                    f"{kind}: PM {phase_margin:g}° {where}{shape}; 2 % settling {tr:.4g} s "
-                    f"(reference step), {td:.4g} s (load disturbance)"))
-            ranked = [x for x in ranked if x[2] != i]  # the table was off: drop it, try again
+            if d is None:
+                ranked = [x for x in ranked if x[2] != i]
+                continue
+            d = _unscaled(d, w_ref, kappa)
+            wc = float(d.crossover or wc * w_ref)
+            where = (f"at {wc:g} rad/s (given)" if crossover is not None else
+                     f"at crossover {wc:.4g} rad/s (window {lo:.3g}..{hi:.3g} rad/s)")
+            shape = (f", Ti/Td = {r:g}" if kind == "PID" else "") + (
+                f", derivative filter N = {N:g}" if kind != "PI" else "")
+            extra = {"ti_td_ratio": r if kind == "PID" else None,
+                     "filter_ratio": N if kind != "PI" else None, "window": (lo, hi),
+                     "reference_frequency": w_ref, "settling_reference": tr / w_ref,
+                     "settling_disturbance": td / w_ref}
+            return replace(d, extra=extra, message=(
+                f"{kind}: PM {phase_margin:g}° {where}{shape}; 2 % settling {tr / w_ref:.4g} s "
+                f"(reference step), {td / w_ref:.4g} s (load disturbance)"))
     if crossover is not None:
         raise DesignError(
             f"no stabilizing {kind} reaches a {phase_margin:g}° phase margin at "
@@ -721,6 +735,39 @@ def pid_tune(
         f"crossovers {lo:.3g}..{hi:.3g} rad/s; try --type PID, a smaller "
         "--phase-margin or an explicit --crossover"
     )
+
+
+def _trim_leading(c: np.ndarray, a: float, rtol: float = 1e-10) -> np.ndarray:
+    """Drop leading coefficients that are round-off at the frequency scale *a* (a state-space
+    round trip leaves e.g. ``-1e-9 s^2`` on ``134.7 s + 4.2e4``, which would add far zeros)."""
+    size = np.abs(_time_scaled(c, a))
+    keep = np.nonzero(size > rtol * size.max())[0]
+    return c[keep[0]:] if keep.size else c
+
+
+def _time_scaled(c: np.ndarray, a: float) -> np.ndarray:
+    """Coefficients of ``p(a s)`` (highest power first)."""
+    return c * a ** np.arange(c.size - 1, -1, -1, dtype=float)
+
+
+def _unscaled(d: PIDDesign, a: float, kappa: float) -> PIDDesign:
+    """A design made for ``G(a s')/kappa`` (time unit ``1/a``) back in seconds and rad/s."""
+    g = d.gains
+    gains = PIDGains(Kp=g.Kp / kappa, Ki=g.Ki * a / kappa, Kd=g.Kd / (a * kappa), Tf=g.Tf / a)
+    info = d.stepinfo
+    if info is not None:
+        info = replace(info, **{k: (v / a if v is not None else None) for k, v in (
+            ("RiseTime", info.RiseTime), ("TransientTime", info.TransientTime),
+            ("SettlingTime", info.SettlingTime), ("PeakTime", info.PeakTime))})
+    m = d.margins
+    if m is not None:
+        m = replace(m, phase_crossover=None if m.phase_crossover is None else m.phase_crossover * a,
+                    gain_crossover=None if m.gain_crossover is None else m.gain_crossover * a,
+                    gain_crossovers=tuple(w * a for w in m.gain_crossovers),
+                    phase_crossovers=tuple(w * a for w in m.phase_crossovers))
+    return replace(d, gains=gains, stepinfo=info, margins=m,
+                   closed_loop_poles=np.asarray(d.closed_loop_poles) * a,
+                   crossover=None if d.crossover is None else d.crossover * a)
 
 
 # ---------------------------------------------------------------------------- pid-spec
