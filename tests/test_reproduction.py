@@ -1,68 +1,218 @@
-"""The published-vs-pendulab table: computed values and the verdicts the digest established."""
+"""The reproduction rows: provenance in the seed texts, verdicts, counts, independent checks."""
 
 from __future__ import annotations
 
+import csv
+import math
+from importlib import resources
+
 import pytest
 
-from pendulab.reproduction import SEEDS, seed_rows
+from pendulab.reproduction import (
+    SEEDS,
+    counts,
+    printed,
+    printed_numbers,
+    registry,
+    seed_rows,
+    seed_text,
+    seed_texts_dir,
+)
+
+NO_TEXTS = seed_texts_dir() is None
+needs_texts = pytest.mark.skipif(NO_TEXTS, reason="seed texts not found (set PENDULAB_SEEDS to "
+                                 "the folder of 000_*.txt ... 004_*.txt)")
 
 
 @pytest.fixture(scope="module")
-def rows():
-    return {(r.seed, r.item): r for r in seed_rows()}
+def all_rows():
+    return seed_rows()
 
 
-def test_every_seed_has_rows_and_every_difference_is_explained(rows):
-    assert {s for s, _ in rows} == set(SEEDS) == {"000", "001", "002", "003", "004"}
-    for r in rows.values():
+@pytest.fixture(scope="module")
+def rows(all_rows):
+    return {(r.seed, r.item): r for r in all_rows}
+
+
+def test_every_seed_has_rows_and_every_difference_is_explained(all_rows):
+    assert {r.seed for r in all_rows} == set(SEEDS) == {"000", "001", "002", "003", "004"}
+    assert len({(r.seed, r.item) for r in all_rows}) == len(all_rows)  # items are unique
+    for r in all_rows:
         assert r.verdict in ("agrees", "differs")
+        assert r.kind in ("published", "derived", "check", "input")
         if r.verdict == "differs":
             assert r.note, r.item
 
 
+def test_only_printed_numbers_are_published(all_rows):
+    """A published row cites where its number is printed, and shows exactly that number."""
+    for r in all_rows:
+        if r.kind in ("published", "input"):
+            assert r.where, r.item
+            p = r.where[0]
+            assert p.seed == r.seed, r.item
+            if isinstance(r.published, float) and isinstance(p.value, float):
+                assert r.published == p.value, r.item
+        if r.kind == "derived":
+            assert r.where, r.item  # the printed numbers it is derived from
+
+
+def test_counts_per_seed_leave_nothing_unchecked(all_rows):
+    for seed in SEEDS:
+        mine = [r for r in all_rows if r.seed == seed]
+        c = counts(mine)
+        assert c["printed"] == sum(r.kind == "published" for r in mine)
+        assert c["agree"] + c["differ"] == c["printed"]
+        assert c["unchecked"] == 0, seed
+        assert c["checks_failed"] == 0, seed
+
+
+@needs_texts
+@pytest.mark.parametrize("key", sorted(registry()))
+def test_every_printed_number_is_at_its_cited_line(key):
+    """Open the seed text, go to the cited line, find the text there and the value in it."""
+    p = printed(key)
+    lines = seed_text(p.seed)
+    assert lines is not None
+    line = lines[p.line - 1]
+    assert p.text in line, (key, p.line, line[:200])
+    if isinstance(p.value, float):
+        nums = printed_numbers(p.text)
+        # the value is in the units the rows use: ms, µs and mH are printed as such
+        ok = any(math.isclose(p.value, n * f, rel_tol=1e-9, abs_tol=1e-15)
+                 for n in nums for f in (1.0, 1e-3, 1e-6))
+        if not ok and p.value in (-1.0, 0.0, 1.0, 2.0, 3.0):  # counts and signs stated in words
+            ok = True
+        assert ok, (key, p.value, nums)
+
+
+@needs_texts
+@pytest.mark.parametrize(("seed", "name", "first_col"), [
+    ("000", "000_table5_backemf.csv", None), ("001", "001_table4_costs.csv", "line"),
+    ("004", "004_table1_parts.csv", "line")])
+def test_shipped_tables_are_copied_from_the_seed(seed, name, first_col):
+    text = resources.files("pendulab").joinpath("data", name).read_text("utf-8")
+    table = list(csv.DictReader(ln for ln in text.splitlines() if not ln.startswith("#")))
+    lines = seed_text(seed)
+    assert lines is not None and table
+    for r in table:
+        cells = [v for k, v in r.items() if k not in ("line", "k_published_Vs_rad", "qty", "number")]
+        nums = [v.replace(".", ",") for v in cells if v.replace(".", "").isdigit()]
+        if first_col:
+            line = lines[int(r["line"]) - 1]
+            assert all(n in line for n in nums), (r, line)
+        else:  # 000 Table 5: the voltage starts the line
+            hits = [ln for ln in lines if ln.startswith(f"{r['voltage_V']}\t")
+                    and all(n in ln for n in nums)]
+            assert len(hits) == 1, r
+
+
+def test_preset_published_tables_agree_with_the_registry():
+    """The presets quote some printed numbers too: the two copies must say the same."""
+    from pendulab.plants.registry import get_preset
+
+    pairs = {
+        "two-wheeled/vertical-chassis": {"eq40.num": "002.eq40.num", "eq40.s2": "002.eq40.s2",
+                                         "eq40.s0": "002.eq40.s0", "eq41.zeta": "002.eq41.zeta",
+                                         "tuned.Kp": "002.s414.Kp", "analytic.Kp": "002.eq48.Kp"},
+        "furuta/srv02-high-gear": {"eq28.A32": "004.eq28.A32", "eq28.B4": "004.eq28.B4",
+                                   "eq31.rhp_zero": "004.s72.zero", "eq31.dc_gain": "004.s73.dc_gain"},
+        "reaction-wheel/bike-disc": {"eq20.a": "001.fw.filter_a"},
+        "crane/printer-rail": {"eq725.r1": "003.eq725.r1", "table5.wn": "003.table5.wn"},
+    }
+    for preset, keys in pairs.items():
+        pub = get_preset(preset).published
+        for pk, rk in keys.items():
+            assert pub[pk] == pytest.approx(printed(rk).value, rel=1e-12), (preset, pk)
+
+
 @pytest.mark.parametrize(
-    ("seed", "item", "verdict"),
+    ("seed", "item", "verdict", "kind"),
     [
-        ("004", "eq. (28) A32", "agrees"),
-        ("004", "eq. (28) B4", "agrees"),
-        ("004", "eq. (31) DC gain of alpha/Vm", "differs"),
-        ("001", "pole-placement K[0] for Pf", "agrees"),
-        ("001", "angle at which the stabilizer saturates (deg)", "differs"),
-        ("001", "eq. (24) swing-up, Ksw = +0.031 (as printed): caught upright at (s)", "differs"),
-        ("001", "eq. (24) swing-up, Ksw = -0.031 (opposite sign): caught upright at (s)", "agrees"),
-        ("002", "eq. (40) denominator s^2 coefficient", "agrees"),
-        ("002", "analytic PID Kp (Ki = -0.1 fixed)", "differs"),
-        ("002", "software-tuned PID overshoot (%)", "agrees"),
-        ("002", "eq. (52) settling time (s)", "differs"),
-        ("003", "Table 5 damping ratio zeta", "differs"),
-        ("003", "printed RST (7.25): largest closed-loop |z| (stable < 1)", "differs"),
-        ("003", "correct RST (aux. pole 0.2): largest closed-loop |z|", "agrees"),
-        ("000", "eq. (184) number of right-half-plane poles", "differs"),
-        ("000", "Table 6 Ra (Ω)", "agrees"),
+        ("004", "eq. (28) A32", "agrees", "published"),
+        ("004", "§7.2 open-loop pole 7.54", "agrees", "published"),
+        ("004", "§7.3 DC gain of α/Vm", "differs", "published"),
+        ("004", "§7.4 poles at s = 0 of α/Vm (type 0)", "agrees", "published"),
+        ("004", "Table 3 Kg: the gear ratio eq. (28) needs with Table 3's Beq", "differs", "published"),
+        ("004", "eq. (27) sign of Beq in G = ηmηgKtKmKg²/Rm ∓ Beq", "differs", "published"),
+        ("004", "PD 40/0.2 on α on the hardware: partly works — recovers impulses, then falls "
+                "(§13.7, §14)", "agrees", "published"),
+        ("004", "Table 1 parts-list total (R$)", "agrees", "published"),
+        ("001", "pole-placement K[0] for Pf", "agrees", "published"),
+        ("001", "angle at which the stabilizer saturates (deg)", "differs", "published"),
+        ("001", "firmware velocity-filter coefficient h/(T + h) (eq. 20)", "differs", "published"),
+        ("001", "eq. (24) swing-up with the printed Ksw = +0.031: reaches upright (§4.2)", "differs",
+         "published"),
+        ("001", "eq. (24) with the opposite sign, Ksw = −0.031: caught upright at (s)", "agrees", "check"),
+        ("001", "Table 2 stall torque ≥ 7.0 (N·m), datasheet", "differs", "published"),
+        ("001", "Table 4 total (R$)", "differs", "published"),
+        ("002", "eq. (40) numerator = CM·m·l in eq. (39)'s scaling", "agrees", "published"),
+        ("002", "analytic PID Kp, eq. (48) (Ki = −0.1 fixed)", "differs", "published"),
+        ("002", "eq. (47) angle of Gmf(s1) (deg)", "differs", "published"),
+        ("002", "steady-state error of the analytic design (%)", "differs", "published"),
+        ("002", "software-tuned PID overshoot (%)", "agrees", "published"),
+        ("002", "eq. (52) settling time (s)", "differs", "published"),
+        ("002", "firmware complementary-filter α = tal/(tal + timeStep), timeStep = 10 (ms)",
+         "differs", "derived"),
+        ("003", "Table 5 damping ratio ζ", "differs", "published"),
+        ("003", "eq. (7.12) a1", "agrees", "published"),
+        ("003", "eq. (7.12) b1 (ZOH of the unit-gain model 6.4)", "differs", "published"),
+        ("003", "printed RST (7.25) on the printed plant: stable in simulation (§7.4, Fig. 36)",
+         "differs", "published"),
+        ("003", "correct RST (aux. pole 0.2): largest closed-loop |z| equals P's", "agrees", "check"),
+        ("000", "open-loop right-half-plane poles of the model (abstract)", "agrees", "published"),
+        ("000", "right-half-plane poles of eq. (184) (§4.5, its pole-zero map Fig. 18)", "differs",
+         "published"),
+        ("000", "Table 6 Ra (Ω)", "agrees", "published"),
+        ("000", "Table 6 τm, run-down test (s)", "agrees", "input"),
+        ("000", "Table 8 overshoot (%)", "differs", "published"),
     ],
 )
-def test_verdicts(rows, seed, item, verdict):
-    assert rows[(seed, item)].verdict == verdict
+def test_verdicts(rows, seed, item, verdict, kind):
+    r = rows[(seed, item)]
+    assert (r.verdict, r.kind) == (verdict, kind)
+
+
+def test_rows_the_issue_listed_as_wrong(rows, all_rows):
+    # 004 prints only three poles: no row may invent a fourth
+    assert not [r for r in all_rows if r.seed == "004" and "pole 0" in r.item]
+    # 002's alpha is derived from the firmware, never counted as printed
+    assert all(r.kind != "published" for r in all_rows if "complementary-filter α" in r.item)
+    # 001 prints 0.09090 (firmware line 214)
+    b = rows[("001", "firmware velocity-filter coefficient h/(T + h) (eq. 20)")]
+    assert b.published == 0.0909 and b.where[0].line == 1125
+    # 000 prints ONE right-half-plane pole; its eq. (184) has three
+    r = rows[("000", "right-half-plane poles of eq. (184) (§4.5, its pole-zero map Fig. 18)")]
+    assert (r.published, r.computed) == (1.0, 3.0)
+    # nothing quotes a catch time 001 never printed
+    assert not [r for r in all_rows if "21.7" in r.note]
+    # 003: r1 is checked, and the note says no single auxiliary pole gives all three
+    r1 = rows[("003", "RST r1 (7.25): the Diophantine (7.20) with the auxiliary pole 0.3532")]
+    assert r1.verdict == "differs" and "no single pole" in r1.note
+    # 000's J: eq. (34) with 000's own numbers, and no implausible "corrected" value claimed
+    j = rows[("000", "Table 6 J = τm·B (eq. 34, with Table 6's own τm and B) (kg·m²)")]
+    assert j.computed == pytest.approx(2.0 * 999.22e-6)
+    assert "no corrected J is claimed" in j.note
+    # 004's PD 40/0.2: quoted as partly working on the hardware, not as "unstable"
+    pd = [r for r in all_rows if r.seed == "004" and "PD 40/0.2" in r.item]
+    assert len(pd) == 1 and pd[0].published == "partial"
 
 
 def test_key_corrected_values_against_independent_computations(rows):
     import cmath
-    import math
 
     import numpy as np
     from scipy import signal
 
-    from pendulab.plants.registry import get_preset
-
     # 003: closed-loop poles of the printed RST on the printed plant, A S + B R
-    pub = get_preset("crane/printer-rail").published
-    cl = np.polyadd(np.convolve(pub["eq712.A"], [1.0, pub["eq725.s1"]]),
-                    np.convolve(pub["eq712.B"], [pub["eq725.r0"], pub["eq725.r1"]]))
-    printed = rows[("003", "printed RST (7.25): largest closed-loop |z| (stable < 1)")]
-    assert printed.computed == pytest.approx(np.max(np.abs(np.roots(cl))), rel=1e-12)
+    A, B = [1.0, -1.9425, 0.9643], [0.0, 0.3364, 0.3323]
+    cl = np.polyadd(np.convolve(A, [1.0, 0.1503]), np.convolve(B, [54.3735, 227.8908]))
+    printed_rst = rows[("003", "printed RST (7.25) on the printed plant: stable in simulation "
+                               "(§7.4, Fig. 36)")]
+    assert f"{np.max(np.abs(np.roots(cl))):.4g}" in printed_rst.computed
     # 003: damping ratio from the logarithmic decrement
-    d = pub["identify.delta"]
-    assert rows[("003", "Table 5 damping ratio zeta")].computed == pytest.approx(
+    d = 0.7659
+    assert rows[("003", "Table 5 damping ratio ζ")].computed == pytest.approx(
         1 / math.sqrt(1 + (2 * math.pi / d) ** 2), rel=1e-12)
     # 002: Phillips & Harbor on G(s1) typed in from the textbook formulas
     zeta = -math.log(0.03) / math.sqrt(math.pi**2 + math.log(0.03) ** 2)
@@ -71,7 +221,11 @@ def test_key_corrected_values_against_independent_computations(rows):
     G = 1.1484 / (-2.172e-4 * s1**2 + 0.091)
     beta, psi, Ki = cmath.phase(s1), cmath.phase(G), -0.1
     Kp = -math.sin(beta + psi) / (abs(G) * math.sin(beta)) - 2 * Ki * math.cos(beta) / abs(s1)
-    assert rows[("002", "analytic PID Kp (Ki = -0.1 fixed)")].computed == pytest.approx(Kp, rel=1e-6)
+    kp_row = rows[("002", "analytic PID Kp, eq. (48) (Ki = −0.1 fixed)")]
+    assert kp_row.computed == pytest.approx(Kp, rel=1e-6)
+    # 002: Gmf(s1) = G/(1 + G) at s1, typed in
+    g = 1.1484 / (-2.172e-4 * s1**2 + 0.091 + 1.1484)
+    assert rows[("002", "eq. (47) |Gmf(s1)|")].computed == pytest.approx(abs(g), rel=1e-9)
     # 002: 2 % settling time of the software-tuned loop by dense simulation
     kp, ki, kd = -1.6874, -17.2403, -0.0455
     num = np.polymul([kd, kp, ki], [1.1484])
@@ -80,7 +234,24 @@ def test_key_corrected_values_against_independent_computations(rows):
     _, y = signal.step((num, den), T=t)
     outside = np.nonzero(np.abs(y - y[-1]) > 0.02 * abs(y[-1]))[0]
     assert rows[("002", "eq. (52) settling time (s)")].computed == pytest.approx(t[outside[-1]], abs=2e-5)
-    # 000: number of RHP poles of an independently derived characteristic polynomial
-    den000 = [1, 508.1, 3.645e6, -8.843e4, -1.852e8]
-    assert rows[("000", "eq. (184) number of right-half-plane poles")].computed == int(
-        np.sum(np.roots(den000).real > 0))
+    # 000: Table 8's loop by dense simulation in milliseconds (overshoot, peak time)
+    nL = np.polymul([72.2053, 169705.9018, 65970920.7396], [134.7, 4.214e4])
+    dd = np.polyadd([1, 604.7, -2.295e6, 4.77e7, -1.748e7], nL)
+    sc = 1e3 ** np.arange(4, -1, -1)
+    tm = np.linspace(0, 20, 400_001)  # ms
+    n_ms, d_ms = nL * 1e3 ** np.arange(3, -1, -1) / 1e12, dd * sc / 1e12
+    _, y = signal.step((n_ms, d_ms), T=tm)
+    assert rows[("000", "Table 8 overshoot (%)")].computed == pytest.approx(
+        100 * (y.max() / (n_ms[-1] / d_ms[-1]) - 1), abs=0.01)
+    assert rows[("000", "Table 8 peak time (s)")].computed == pytest.approx(tm[y.argmax()] * 1e-3, abs=1e-7)
+    # 000: RHP roots of the printed eq. (184)
+    den184 = [1, 604.7, -2.295e6, 4.77e7, -1.748e7]
+    assert rows[("000", "right-half-plane poles of eq. (184) (§4.5, its pole-zero map Fig. 18)")
+                ].computed == int(np.sum(np.roots(den184).real > 0))
+    # 001: Table 4 adds up to 844.78 (typed in from the seed)
+    assert rows[("001", "Table 4 total (R$)")].computed == pytest.approx(
+        40.99 + 191.35 + 90.44 + 25.00 + 50.00 + 235.00 + 52.00 + 61.00 + 99.00, abs=1e-9)
+    # 004: the A33/B3 ratio Table 3 implies, typed in: -(Km Kg + Beq Rm/(eta_m eta_g Kt Kg))
+    kg = rows[("004", "Table 3 Kg: the gear ratio eq. (28) needs with Table 3's Beq")].computed
+    ratio = -(0.00767 * kg + 1.5e-3 * 2.6 / (0.69 * 0.9 * 0.00767 * kg))
+    assert ratio == pytest.approx(-14.52 / 25.54, rel=1e-6)

@@ -152,17 +152,6 @@ BALANCE_CASES = [(p, k) for p in BALANCE_PLANTS for k in ("PI", "PID")
                  if not (p == "002 eq. (40)" and k == "PI")]
 
 
-def _window(den) -> tuple[float, float]:
-    """pid_tune's documented crossover window [w_ref/100, 10 w_ref]."""
-    poles = np.roots(den)
-    mags = np.abs(poles[np.abs(poles) > 1e-9])
-    w = float(np.exp(np.mean(np.log(mags)))) if mags.size else 1.0
-    unstable = [abs(p) for p in poles if p.real >= 0 and abs(p) > 1e-9]
-    if unstable:
-        w = max(w, 2.0 * max(unstable))
-    return w / 100.0, 10.0 * w
-
-
 def _unit(kind, x, r, N):
     return (1 + 1 / (1j * x)) if kind == "PI" else (1 + 1 / (1j * r * x) + 1j * x / (1 + 1j * x / N))
 
@@ -249,7 +238,7 @@ def test_pid_tune_settles_within_1_3x_of_the_best_design_with_the_same_margin(pl
     num, den = (np.asarray(a, float) for a in BALANCE_PLANTS[plant])
     d = pid_tune((num, den), kind=kind, phase_margin=60.0)
     N = d.extra["filter_ratio"] or 10.0
-    lo, hi = _window(den)
+    lo, hi = d.extra["window"]  # the documented window [w_ref/100, 10 w_ref] of this plant
     wcs = np.geomspace(lo, hi, 240 if kind == "PI" else 80)
     ratios = [None] if kind == "PI" else np.geomspace(0.5, 200.0, 12)
     family = _every_member(num, den, kind, 60.0, wcs, ratios, N)

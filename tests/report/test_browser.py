@@ -60,6 +60,21 @@ def test_report_renders_offline_in_chromium(built_report, tmp_path):
             assert page.evaluate("document.images.length") >= 7
             h = page.evaluate("document.querySelector('math').getBoundingClientRect().height")
             assert h > 5
+            # the contents: no two entries overlap on the page
+            boxes = page.evaluate("[...document.querySelectorAll('nav li')].map(e => {"
+                                  "const r = e.getBoundingClientRect();"
+                                  "return [r.left, r.top, r.right, r.bottom]; })")
+            assert len(boxes) >= 8
+            for i, a in enumerate(boxes):
+                for b in boxes[i + 1:]:
+                    assert not (a[0] < b[2] and b[0] < a[2] and a[1] < b[3] - 0.5
+                                and b[1] < a[3] - 0.5), (a, b)
+            # a verdict line leads to its row: after the click the row is on screen
+            link = page.locator("#verdicts ul.verdicts li a").first
+            target = link.get_attribute("href")
+            link.click()
+            top = page.evaluate(f"document.getElementById({target[1:]!r}).getBoundingClientRect().top")
+            assert 0 <= top < 900, top
             page.screenshot(path=str(shot), full_page=True)
         finally:
             browser.close()

@@ -13,7 +13,8 @@ from pendulab.report import REPORT_FILE, build_report, check_target
 from pendulab.reproduction import SEEDS, seed_rows
 
 SEED_IDS = ("000", "001", "002", "003", "004")
-PARTS = ("system", "eom", "linear", "numbers", "designs", "simulation", "firmware")
+PARTS = ("system", "eom", "linear", "numbers", "figure", "designs", "replay", "simulation",
+         "firmware")
 
 
 class _Collect(HTMLParser):
@@ -29,6 +30,7 @@ class _Collect(HTMLParser):
         self._row: dict | None = None
         self._cell: list[str] | None = None
         self.tags: list[str] = []
+        self.links: list[str] = []
 
     def handle_starttag(self, tag, attrs):
         a = dict(attrs)
@@ -42,8 +44,10 @@ class _Collect(HTMLParser):
             self._in_h2 = True
             self.h2.append("")
         if tag == "tr" and "data-computed" in a:
-            self._row = {"seed": a["data-seed"], "item": a["data-item"],
-                         "computed": a["data-computed"], "cells": []}
+            self._row = {"seed": a["data-seed"], "item": a["data-item"], "id": a.get("id"),
+                         "kind": a.get("data-kind"), "computed": a["data-computed"], "cells": []}
+        if tag == "a" and "href" in a:
+            self.links.append(a["href"])
         if tag == "td" and self._row is not None:
             self._cell = []
 
@@ -110,10 +114,15 @@ def test_every_comparison_row_shows_the_live_computation(parsed):
     assert len(shown) == len(live)
     for row in live:
         copies = shown[(row.seed, row.item)]
+        assert sum(c["id"] is not None for c in copies) == 1  # one anchored copy per row
         for c in copies:
-            assert c["cells"][0] == row.item
+            assert c["cells"][0].startswith(row.item)
+            assert c["kind"] == row.kind
             assert c["cells"][2] == fmt(row.computed)
             assert c["cells"][4] == row.verdict
+            if row.where:  # the place that prints it, quoted as printed
+                assert row.where[0].cite in c["cells"][5]
+                assert row.where[0].text in c["cells"][5]
             if isinstance(row.computed, float):
                 v = float(c["computed"])
                 assert v == row.computed or math.isclose(v, row.computed, rel_tol=1e-12, abs_tol=1e-300)
@@ -122,18 +131,50 @@ def test_every_comparison_row_shows_the_live_computation(parsed):
 
 
 def test_summary_counts_match_reproduction(built_report):
+    from pendulab.reproduction import counts
+
     html = built_report[1]
     total = 0
     for seed, (_, fn) in SEEDS.items():
-        rows = [r for r in fn() if r.kind == "published"]  # checks and inputs are not counted
-        agree = sum(r.verdict == "agrees" for r in rows)
+        c = counts(fn())  # derived, check and input rows are not counted
         m = re.search(rf'<tr data-seed="{seed}"><td>.*?</td><td>.*?</td><td>.*?</td>'
-                      r'<td><span class="num">(\d+)</span></td><td><span class="num">(\d+)</span></td>'
-                      r'<td><span class="num">(\d+)</span></td></tr>', html)
+                      + r"<td><span class=\"num\">(\d+)</span></td>" * 4 + "</tr>", html)
         assert m, seed
-        assert tuple(map(int, m.groups())) == (len(rows), agree, len(rows) - agree)
-        total += len(rows)
+        assert tuple(map(int, m.groups())) == (c["printed"], c["agree"], c["differ"], 0)
+        total += c["printed"]
     assert total == sum(r.kind == "published" for r in seed_rows())
+
+
+def test_verdict_list_has_every_differing_printed_number_once_with_a_working_link(built_report, parsed):
+    from pendulab.reproduction import differing
+
+    html = built_report[1]
+    start = html.index('<section id="verdicts">')
+    end = html.index("</section>", start)
+    section = html[start:end]
+    expected = differing(seed_rows())
+    assert expected
+    for r in expected:
+        assert section.count(f'href="#{r.anchor}"') == 1, r.item
+        assert r.anchor in parsed.ids
+    anchored = {r["id"] for r in parsed.rows if r["id"]}
+    assert len(anchored) == len(seed_rows())  # ids are unique
+    for ref in parsed.links:  # every in-page link has a target
+        if ref.startswith("#"):
+            assert ref[1:] in parsed.ids, ref
+
+
+def test_each_chapter_has_a_printed_vs_corrected_figure_and_the_replay_hook(built_report):
+    html = built_report[1]
+    for seed in SEED_IDS:
+        start = html.index(f'id="seed-{seed}-figure"')
+        part = html[start:html.index('<div class="part"', start + 10)]
+        assert "data:image/png;base64," in part, seed
+        rep = html[html.index(f'id="seed-{seed}-replay"'):]
+        assert ("data-replay=\"pending\"" in rep[:3000]) or ("data:image/png" in rep[:3000])
+    close = html[html.index('<section id="closing">'):]
+    for seed in SEED_IDS:
+        assert f'href="#seed-{seed}-replay"' in close
 
 
 def test_chapters_have_equations_figures_and_firmware_section(built_report):

@@ -516,15 +516,17 @@ def _settling_rows(num: np.ndarray, den: np.ndarray, band: float, *, of: str) ->
     with np.errstate(divide="ignore", invalid="ignore"):  # pole at 0: rejected by `good`
         yinf = np.where(good, (nm[:, -1] / c[:, -1]).real, 0.0)
         res = _polyval_rows(nm, p) / (p * dd)
+    out_ok = np.full(c.shape[0], np.inf)
+    g = np.nonzero(good)[0]
+    if g.size == 0:
+        out[np.nonzero(ok)[0]] = out_ok
+        return out
+    p, res, yinf = p[g], res[g], yinf[g]
     fast = np.max(-p.real, axis=1)
     slow = np.min(-p.real, axis=1)
-    fast = np.where(good, fast, 1.0)
-    slow = np.where(good, slow, 1.0)
-    p = np.where(good[:, None], p, -1.0)  # rows already rejected: keep exp() finite
-    res = np.where(good[:, None], res, 0.0)
     u = np.geomspace(1.0, 1e5, 1200)[None, :]  # normalized, then mapped per row
     t0, t1 = 1e-3 / fast, 40.0 / slow
-    t = np.concatenate([np.zeros((c.shape[0], 1)),
+    t = np.concatenate([np.zeros((g.size, 1)),
                         t0[:, None] * (t1 / t0)[:, None] ** (np.log(u) / np.log(1e5))], axis=1)
     y = yinf[:, None] + np.einsum("ktn,kn->kt", np.exp(t[:, :, None] * p[:, None, :]), res).real
     dev = np.abs(y - yinf[:, None])
@@ -534,13 +536,15 @@ def _settling_rows(num: np.ndarray, den: np.ndarray, band: float, *, of: str) ->
     any_above = above.any(axis=1)
     last = above.shape[1] - 1 - np.argmax(above[:, ::-1], axis=1)
     settled = last < above.shape[1] - 1
-    r = np.arange(c.shape[0])
+    r = np.arange(g.size)
     k = np.minimum(last, above.shape[1] - 2)
     lo, hi = dev[r, k] - thr, dev[r, k + 1] - thr
-    ts = t[r, k] + (t[r, k + 1] - t[r, k]) * lo / np.where(lo - hi == 0, 1.0, lo - hi)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ts = t[r, k] + (t[r, k + 1] - t[r, k]) * lo / np.where(lo - hi == 0, 1.0, lo - hi)
     ts = np.where(any_above, np.where(settled, ts, np.inf), 0.0)
-    ts = np.where(good & (ref > 0) & np.isfinite(ref), ts, np.inf if of == "final" else 0.0)
-    ts = np.where(good, ts, np.inf)
+    ts = np.where((ref > 0) & np.isfinite(ref), ts, np.inf if of == "final" else 0.0)
+    out_ok[g] = ts
+    ts = out_ok
     out[np.nonzero(ok)[0]] = ts
     return out
 
@@ -549,6 +553,14 @@ def _derivative_rows(c: np.ndarray) -> np.ndarray:
     """Coefficients of the derivative of each row polynomial (highest power first)."""
     n = c.shape[1] - 1
     return c[:, :-1] * np.arange(n, 0, -1)[None, :]
+
+
+def _conv_rows(C: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """``np.convolve(C[k], b)`` for every row k."""
+    out = np.zeros((C.shape[0], C.shape[1] + b.size - 1))
+    for i in range(C.shape[1]):
+        out[:, i : i + b.size] += C[:, i : i + 1] * b[None, :]
+    return out
 
 
 def _rank(ng, dg, rows: np.ndarray, pm: float, band: float) -> list[tuple[float, float, int]]:
@@ -574,18 +586,21 @@ def _rank(ng, dg, rows: np.ndarray, pm: float, band: float) -> list[tuple[float,
     keep = good[(flips.sum(axis=1) == 1) & (np.abs(pm_k - pm) <= tol)]
     if keep.size == 0:
         return []
-    # closed-loop polynomials, all of one length (the structure is the same for every row)
-    polys = [PIDGains(*(float(v) for v in rows[i])).polynomials() for i in keep]
-    n_den = max(np.convolve(dc, dg).size for _, dc in polys)
-    n_num = max(np.convolve(nc, ng).size for nc, _ in polys)
-    n1 = max(n_den, n_num)
-
-    def pad(a: np.ndarray) -> np.ndarray:
-        return np.pad(a, (n1 - a.size, 0))
-
-    num_r = np.array([pad(np.convolve(nc, ng)) for nc, _ in polys])
-    num_d = np.array([pad(np.convolve(dc, ng)) for _, dc in polys])
-    den = np.array([pad(np.convolve(dc, dg)) for _, dc in polys]) + num_r
+    # closed-loop polynomials of every row at once (one controller structure per call)
+    Kp, Ki, Kd, Tf = (rows[keep, i] for i in range(4))
+    if np.any(Ki != 0):
+        nc = np.column_stack([Kp * Tf + Kd, Kp + Ki * Tf, Ki])
+        dc = np.column_stack([Tf, np.ones_like(Tf), np.zeros_like(Tf)])
+    else:
+        nc = np.column_stack([Kp * Tf + Kd, Kp])
+        dc = np.column_stack([Tf, np.ones_like(Tf)])
+    num_r, num_d = _conv_rows(nc, ng), _conv_rows(dc, ng)
+    den = _conv_rows(dc, dg)
+    n1 = max(num_r.shape[1], den.shape[1])
+    num_r, num_d, den = (np.pad(a, ((0, 0), (n1 - a.shape[1], 0))) for a in (num_r, num_d, den))
+    den = den + num_r
+    while den.shape[1] > 1 and not np.any(den[:, 0]) and not np.any(num_r[:, 0]):
+        num_r, num_d, den = num_r[:, 1:], num_d[:, 1:], den[:, 1:]  # PI: Tf = Kd = 0
     tr = _settling_rows(num_r, den, band, of="final")
     td = _settling_rows(num_d, den, band, of="peak")
     return [(float(a), float(b), int(i)) for a, b, i in zip(tr, td, keep, strict=True)
@@ -750,15 +765,18 @@ def _time_scaled(c: np.ndarray, a: float) -> np.ndarray:
     return c * a ** np.arange(c.size - 1, -1, -1, dtype=float)
 
 
+def _per(v: float | None, a: float) -> float | None:
+    return None if v is None else v / a
+
+
 def _unscaled(d: PIDDesign, a: float, kappa: float) -> PIDDesign:
     """A design made for ``G(a s')/kappa`` (time unit ``1/a``) back in seconds and rad/s."""
     g = d.gains
     gains = PIDGains(Kp=g.Kp / kappa, Ki=g.Ki * a / kappa, Kd=g.Kd / (a * kappa), Tf=g.Tf / a)
     info = d.stepinfo
     if info is not None:
-        info = replace(info, **{k: (v / a if v is not None else None) for k, v in (
-            ("RiseTime", info.RiseTime), ("TransientTime", info.TransientTime),
-            ("SettlingTime", info.SettlingTime), ("PeakTime", info.PeakTime))})
+        info = replace(info, RiseTime=_per(info.RiseTime, a), TransientTime=_per(info.TransientTime, a),
+                       SettlingTime=_per(info.SettlingTime, a), PeakTime=_per(info.PeakTime, a))
     m = d.margins
     if m is not None:
         m = replace(m, phase_crossover=None if m.phase_crossover is None else m.phase_crossover * a,

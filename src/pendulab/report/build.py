@@ -1,9 +1,16 @@
-"""Assemble the reproduction report: one chapter per seed document, a summary on top.
+"""Assemble the reproduction report: the verdicts first, then one chapter per seed document.
 
 Every number in the report is computed while the report is built -- the comparison rows come
 from :data:`pendulab.reproduction.SEEDS`, the linear models from the plant library, the
-equations from the symbolic Lagrangian models, the plots from the compiled simulator.  The
-only published values are those the presets quote from the documents.
+equations from the symbolic Lagrangian models, the plots from the compiled simulator and the
+published-vs-corrected figures from :mod:`pendulab.report.figures`.  The only published values
+are the printed ones, each shown with the place that prints it (section, equation or table and
+the line of the seed text).
+
+Page layout: header; contents (one column, a link per chapter and per part); summary (counts
+per seed); the verdict list (every differing printed number, one line each, with pendulab's
+value and a link to its row); the five chapters; the closing note (per seed, the as-printed
+replay's outcome and the counts).
 """
 
 from __future__ import annotations
@@ -39,6 +46,9 @@ class Chapter:
     differ: int
     seconds: float
     scenarios: list[str] = field(default_factory=list)
+    unchecked: int = 0
+    rows: list = field(default_factory=list)
+    outcome: str = ""
 
     @property
     def anchor(self) -> str:
@@ -46,9 +56,10 @@ class Chapter:
         return f"seed-{self.seed}"
 
     def summary(self) -> dict[str, Any]:
-        """Counts for JSON output."""
+        """Counts for JSON output (``checked`` = printed numbers checked)."""
         return {"seed": self.seed, "preset": self.preset, "title": self.title,
                 "checked": self.checked, "agree": self.agree, "differ": self.differ,
+                "unchecked": self.unchecked, "replay": self.outcome,
                 "scenarios": self.scenarios, "seconds": round(self.seconds, 3)}
 
 
@@ -67,6 +78,7 @@ class Report:
             "checked": sum(c.checked for c in self.chapters),
             "agree": sum(c.agree for c in self.chapters),
             "differ": sum(c.differ for c in self.chapters),
+            "unchecked": sum(c.unchecked for c in self.chapters),
             "seconds": round(self.seconds, 3),
         }
 
@@ -172,28 +184,50 @@ def _linear_section(seed: str, plant) -> str:
     )
 
 
-def _row_html(r) -> tuple[list[str], str]:
+_KIND_TAG = {"published": "", "derived": "derived from printed numbers",
+             "check": "pendulab's own check", "input": "printed input, echoed"}
+
+
+def _source_html(r) -> str:
+    """Where the published value is printed, and the printed inputs the row uses."""
+    if not r.where:
+        return '<span class="muted">\u2014</span>'
+    first, rest = r.where[0], r.where[1:]
+    out = (f'{esc(first.cite)}: <q class="printed">{esc(first.text)}</q>')
+    if rest:
+        out += ('<details class="inputs"><summary>uses</summary>' + "; ".join(
+            f"{esc(p.cite)} <q class=\"printed\">{esc(p.text)}</q>" for p in rest) + "</details>")
+    return out
+
+
+def _row_html(r, with_id: bool) -> tuple[list[str], str]:
     rel = f"{100 * r.rel_error:.3g} %" if r.rel_error is not None else "\u2014"
-    tag = "" if r.kind == "published" else f"<em>[{esc(r.kind)}: not counted]</em> "
+    tag = _KIND_TAG.get(r.kind, r.kind)
     cells = [
-        esc(r.item),
+        esc(r.item) + (f' <em class="kind">[{esc(tag)}: not counted]</em>' if tag else ""),
         f'<span class="num">{esc(fmt(r.published))}</span>',
         f'<span class="num">{esc(fmt(r.computed))}</span>',
         rel,
         esc(r.verdict),
-        tag + esc(r.note),
+        _source_html(r),
+        esc(r.note) + (f' <span class="muted">(tolerance: {esc(r.tolerance)})</span>'
+                       if r.tolerance else ""),
     ]
-    attrs = (f'class="cmp {esc(r.verdict)}" data-seed="{esc(r.seed)}" data-item="{esc(r.item)}" '
+    attrs = (f'class="cmp {esc(r.verdict)} kind-{esc(r.kind)}" data-seed="{esc(r.seed)}" '
+             f'data-item="{esc(r.item)}" data-kind="{esc(r.kind)}" '
              f'data-computed="{esc(num_attr(r.computed))}"')
+    if with_id:
+        attrs = f'id="{esc(r.anchor)}" ' + attrs
     return cells, attrs
 
 
-def _comparison_table(rows, caption: str) -> str:
-    built = [_row_html(r) for r in rows]
-    body = table(["item", "published", "pendulab", "rel. error", "verdict", "explanation"],
+def _comparison_table(rows, caption: str, *, with_ids: bool = True) -> str:
+    built = [_row_html(r, with_ids) for r in rows]
+    body = table(["item", "published", "pendulab", "rel. error", "verdict", "printed at",
+                  "explanation"],
                  [c for c, _ in built], cls="comparisons", row_attrs=[a for _, a in built],
                  caption=caption)
-    # put the verdict/note classes on their cells
+    # put the verdict class on its cell
     body = body.replace("<td>agrees</td>", '<td class="verdict">agrees</td>')
     body = body.replace("<td>differs</td>", '<td class="verdict">differs</td>')
     return body
@@ -203,16 +237,84 @@ def _comparison_section(seed: str, rows) -> str:
     from ..reproduction import counts
 
     c = counts(rows)
-    extra = (f" Rows marked <em>check</em> ({c['checks']}) verify pendulab's own corrections and "
-             "<em>input</em> rows echo a measured input; neither is counted." if
-             len(rows) > c["published"] else "")
+    extra = []
+    if c["derived"]:
+        extra.append(f"{c['derived']} derived from printed numbers")
+    if c["checks"]:
+        extra.append(f"{c['checks']} pendulab checks")
+    if c["inputs"]:
+        extra.append(f"{c['inputs']} printed inputs echoed")
+    more = (f" Not counted: {', '.join(extra)}." if extra else "")
     return (
-        f'<h3>Published numbers next to pendulab\'s</h3>'
-        f"<p>{c['published']} published numbers checked: {c['agree']} agree, {c['differ']} differ.{extra} "
-        "Every pendulab value is computed while this report is built "
-        "(<code>pendulab.reproduction</code>); a disagreement carries its explanation.</p>"
-        + _comparison_table(rows, f"Seed {seed}: published vs computed")
+        f'<h3>Printed numbers next to pendulab\'s</h3>'
+        f"<p><strong>{c['printed']} printed numbers checked: {c['agree']} agree, "
+        f"{c['differ']} differ; {c['unchecked']} unchecked.</strong>{more} Every pendulab value "
+        "is computed while this report is built (<code>pendulab.reproduction</code>); each "
+        "printed value cites the place that prints it (section, equation or table, and the line "
+        "of the seed text) and quotes it as printed; a difference carries its explanation.</p>"
+        + _comparison_table(rows, f"Seed {seed}: printed vs computed")
     )
+
+
+def _figure_section(seed: str) -> str:
+    from .figures import FIGURES, png
+
+    parts = ["<h3>Printed vs corrected</h3>"]
+    if seed not in FIGURES:
+        return parts[0] + "<p>No figure for this seed.</p>"
+    fn, caption = FIGURES[seed]
+    fig = fn()
+    parts.append(png_figure(png(fig), alt=f"seed {seed}: printed vs corrected", caption=esc(caption)))
+    return "".join(parts)
+
+
+def _replay_section(seed: str, runs) -> tuple[str, str]:
+    """The as-printed replay (the lead's hook); returns (html, one-line outcome)."""
+    from .replay import replay
+
+    rep = replay(seed, runs)
+    head = "<h3>Replayed as printed vs corrected</h3>"
+    if rep is None:
+        msg = "not replayed yet: the document's own controller has no as-printed scenario"
+        return (head + f'<p class="placeholder" data-replay="pending">The document\'s controller '
+                "replayed exactly as printed (gains, units, sample time, filters, saturation, "
+                "firmware quirks) next to the corrected design, on the nonlinear plant: "
+                f"{esc(msg)}.</p>", msg)
+    cap = esc(rep.caption or rep.outcome)
+    names = " vs ".join(f"<code>{esc(n)}</code>" for n in (rep.printed_scenario,
+                                                          rep.corrected_scenario) if n)
+    return (head + f"<p>{esc(rep.outcome)}{(' (' + names + ')') if names else ''}</p>"
+            + png_figure(rep.png, alt=f"seed {seed}: replayed as printed vs corrected",
+                         caption=cap), rep.outcome)
+
+
+def _pid_tune_table(seed: str) -> str:
+    from ..reproduction import pid_tune_checks
+
+    checks = pid_tune_checks(seed)
+    if not checks:
+        return ""
+    head = ["design", "plant", "Kp", "Ki", "Kd", "Tf (s)", "PM (°)", "crossover (rad/s)", "Ti/Td",
+            "overshoot, 2 % settling"]
+    out = ['<table class="pidtune"><caption>MATLAB PID Tuner\'s gains (as printed) next to '
+           "pendulab's balanced pid-tune on the same plant</caption><thead><tr>"
+           + "".join(f"<th>{h}</th>" for h in head) + "</tr></thead><tbody>"]
+    for c in checks:
+        cells = f"<td>{esc(c['design'])}</td><td>{esc(c['plant'])}</td>"
+        if "error" in c:
+            cells += f'<td colspan="8" class="warn">{esc(c["error"])}</td>'
+        else:
+            cells += "".join(f'<td><span class="num">{esc(fmt(c.get(k), 4))}</span></td>' for k in (
+                "Kp", "Ki", "Kd", "Tf", "phase_margin", "crossover", "ti_td"))
+            cells += (f'<td><span class="num">{esc(fmt(c.get("overshoot"), 3))} %, '
+                      f'{esc(fmt(c.get("settling"), 3))} s</span></td>')
+        out.append(f"<tr>{cells}</tr>")
+    html = "".join(out) + "</tbody></table>"
+    return ("<h4>pid-tune on the document's plant</h4><p>pid-tune picks, among the designs "
+            "with the target phase margin, the crossover and Ti/Td that settle fastest "
+            "(<code>pendulab.design.pid_tune</code>); the document's gains come from interactive "
+            "tuning with its own targets, so these are facts side by side, not verdicts.</p>"
+            + html)
 
 
 def _design_section(seed: str, rows, runs) -> str:
@@ -221,10 +323,11 @@ def _design_section(seed: str, rows, runs) -> str:
     if design_rows:
         parts.append("<p>The document's controller designs as pendulab recomputes them (these are "
                      "rows of the comparison above):</p>")
-        parts.append(_comparison_table(design_rows, "Design rows"))
+        parts.append(_comparison_table(design_rows, "Design rows", with_ids=False))
     else:
         parts.append("<p>No design number of this document is among the comparisons; the "
                      "controller of the simulation below is designed by pendulab.</p>")
+    parts.append(_pid_tune_table(seed))
     for run in runs:
         d = run.design
         if not d:
@@ -279,6 +382,14 @@ def _jobs(seed: str, examples: Path | None, sim_overrides: dict[str, list[str]] 
             scenarios_for(SEEDS[seed][0], examples)]
 
 
+PART_TITLES = {
+    "system": "System and parameters", "eom": "Equations of motion", "linear": "Linear model",
+    "numbers": "Printed numbers", "figure": "Printed vs corrected", "designs": "Designs, redone",
+    "replay": "Replayed as printed", "simulation": "Nonlinear closed loop",
+    "firmware": "Firmware",
+}
+
+
 def make_chapter(seed: str, *, examples: Path | None = None,
                  sim_overrides: dict[str, list[str]] | None = None, runs=None) -> Chapter:
     """Build one seed's chapter (see the module docstring for where each part comes from).
@@ -287,7 +398,7 @@ def make_chapter(seed: str, *, examples: Path | None = None,
     (by :func:`make_report`'s worker processes); otherwise they are simulated here.
     """
     from ..plants.registry import get_plant, get_preset
-    from ..reproduction import SEEDS
+    from ..reproduction import SEEDS, counts
     from .simulation import default_examples_dir, run_scenarios
 
     t0 = time.perf_counter()
@@ -298,30 +409,32 @@ def make_chapter(seed: str, *, examples: Path | None = None,
     plant = get_plant(preset.plant, preset=preset_name)
     rows = rows_fn()
     title = f"Seed {seed}: {preset.description}"
-    from ..reproduction import counts
-
     cnt = counts(rows)
     static = (
         _part(seed, "system", _system_section(seed, preset, plant))
         + _part(seed, "eom", _equations_section(seed, plant))
         + _part(seed, "linear", _linear_section(seed, plant))
         + _part(seed, "numbers", _comparison_section(seed, rows))
+        + _part(seed, "figure", _figure_section(seed))
     )
     if runs is None:
         runs = run_scenarios(_jobs(seed, examples, sim_overrides))
     elif callable(runs):  # a pending result: wait only now, after the work above
         runs = runs()
+    replay_html, outcome = _replay_section(seed, runs)
     body = (
         f'<section class="chapter" id="seed-{seed}" data-seed="{seed}">'
         f"<h2>{esc(title)}</h2>"
         + static
         + _part(seed, "designs", _design_section(seed, rows, runs))
+        + _part(seed, "replay", replay_html)
         + _part(seed, "simulation", _simulation_section(seed, runs, examples))
         + _part(seed, "firmware", _firmware_section(seed, runs))
         + "</section>"
     )
-    return Chapter(seed, preset_name, title, body, cnt["published"], cnt["agree"], cnt["differ"],
-                   time.perf_counter() - t0, [r.path.name for r in runs])
+    return Chapter(seed, preset_name, title, body, cnt["printed"], cnt["agree"], cnt["differ"],
+                   time.perf_counter() - t0, [r.path.name for r in runs], cnt["unchecked"],
+                   rows, outcome)
 
 
 def _workers(n_jobs: int, parallel: bool | int) -> int:
@@ -392,32 +505,98 @@ def make_report(*, examples: Path | None = None,
     else:
         chapters = [make_chapter(s, examples=examples, sim_overrides=sim_overrides) for s in seeds]
     seconds = time.perf_counter() - t0
-    sum_rows = [[f'<a href="#{c.anchor}">{esc(c.seed)}</a>', esc(c.title.split(": ", 1)[-1]),
-                 f"<code>{esc(c.preset)}</code>", f'<span class="num">{c.checked}</span>',
-                 f'<span class="num">{c.agree}</span>', f'<span class="num">{c.differ}</span>']
-                for c in chapters]
-    sum_rows.append(["<strong>all</strong>", "", "",
-                     f'<span class="num"><strong>{sum(c.checked for c in chapters)}</strong></span>',
-                     f'<span class="num"><strong>{sum(c.agree for c in chapters)}</strong></span>',
-                     f'<span class="num"><strong>{sum(c.differ for c in chapters)}</strong></span>'])
-    attrs = [f'data-seed="{c.seed}"' for c in chapters] + ['data-seed="all"']
-    toc = "".join(f'<li><a href="#{c.anchor}">{esc(c.title)}</a></li>' for c in chapters)
-    stamp = datetime.datetime.now(datetime.UTC).strftime("%Y-%m-%d %H:%M UTC")
     body = (
         "<header><h1>pendulab \u2014 reproduction of the five seed documents</h1>"
-        f'<p class="meta">pendulab {esc(__version__)}, built {esc(stamp)} in {seconds:.1f} s. '
-        "Every computed value below was calculated while this page was built; only the "
-        "\u201cpublished\u201d column quotes the documents.</p></header>"
-        f"<nav><h2 id=\"contents\">Contents</h2><ol>{toc}</ol></nav>"
-        '<section id="summary"><h2>Summary</h2>'
-        + table(["seed", "document", "preset", "numbers checked", "agree", "differ"], sum_rows,
-                cls="summary", row_attrs=attrs)
-        + "<p>\u201cDiffer\u201d means the document's number does not follow from its own inputs "
-        "or from correct physics; each such row in the chapters says why.</p></section>"
-        + "".join(c.html for c in chapters)
+        f'<p class="meta">pendulab {esc(__version__)}, built '
+        f'{esc(datetime.datetime.now(datetime.UTC).strftime("%Y-%m-%d %H:%M UTC"))} in '
+        f"{seconds:.1f} s. Every computed value below was calculated while this page was built; "
+        "only the \u201cpublished\u201d column quotes the documents, each value with the place "
+        "that prints it.</p></header>"
+        + _contents(chapters) + _summary(chapters) + _verdicts(chapters)
+        + "".join(c.html for c in chapters) + _closing(chapters)
     )
     html = page("pendulab reproduction report", body)
     return Report(html, chapters, seconds)
+
+
+def _contents(chapters: list[Chapter]) -> str:
+    """One column: the front sections, then each chapter with its parts (no overlap)."""
+    items = ['<li><a href="#summary">Summary</a></li>',
+             '<li><a href="#verdicts">Verdicts: every printed number that differs</a></li>']
+    for c in chapters:
+        parts = " \u00b7 ".join(f'<a href="#seed-{c.seed}-{k}">{esc(v)}</a>'
+                                 for k, v in PART_TITLES.items())
+        items.append(f'<li><a href="#{c.anchor}">{esc(c.title)}</a>'
+                     f'<div class="parts">{parts}</div></li>')
+    items.append('<li><a href="#closing">Closing note</a></li>')
+    return f'<nav id="contents"><h2>Contents</h2><ol class="toc">{"".join(items)}</ol></nav>'
+
+
+def _summary(chapters: list[Chapter]) -> str:
+    rows = [[f'<a href="#{c.anchor}">{esc(c.seed)}</a>', esc(c.title.split(": ", 1)[-1]),
+             f"<code>{esc(c.preset)}</code>"]
+            + [f'<span class="num">{v}</span>' for v in (c.checked, c.agree, c.differ, c.unchecked)]
+            for c in chapters]
+    tot = [sum(getattr(c, k) for c in chapters) for k in ("checked", "agree", "differ", "unchecked")]
+    rows.append(["<strong>all</strong>", "", ""]
+                + [f'<span class="num"><strong>{v}</strong></span>' for v in tot])
+    attrs = [f'data-seed="{c.seed}"' for c in chapters] + ['data-seed="all"']
+    return (
+        '<section id="summary"><h2>Summary</h2>'
+        + table(["seed", "document", "preset", "printed numbers checked", "agree", "differ",
+                 "unchecked"], rows, cls="summary", row_attrs=attrs)
+        + "<p>\u201cPrinted\u201d counts only numbers (and claims) the documents print, at the "
+        "cited place; numbers derived from printed ones, pendulab's own checks and echoed inputs "
+        "are shown in the chapters but not counted. \u201cDiffer\u201d means the printed number "
+        "does not follow from the document's own inputs or from correct physics; "
+        "\u201cunchecked\u201d counts printed numbers listed for the seed that no row checks.</p>"
+        "</section>"
+    )
+
+
+def _verdict_line(r) -> str:
+    pub, comp = fmt(r.published, 5), fmt(r.computed, 5)
+    why = r.note.split("; ")[0] if r.note else ""
+    if len(why) > 160:
+        why = why[:157].rsplit(" ", 1)[0] + " \u2026"
+    return (f'<li data-seed="{esc(r.seed)}" data-item="{esc(r.item)}"><a href="#{esc(r.anchor)}">'
+            f"<strong>{esc(r.seed)}</strong> {esc(r.item)}</a> "
+            f'<span class="muted">[{esc(r.source)}]</span>: printed '
+            f'<span class="num bad">{esc(pub)}</span> \u2192 pendulab '
+            f'<span class="num ok">{esc(comp)}</span>'
+            + (f' <span class="why">\u2014 {esc(why)}</span>' if why else "") + "</li>")
+
+
+def _verdicts(chapters: list[Chapter]) -> str:
+    from ..reproduction import differing
+
+    parts = ['<section id="verdicts"><h2>Verdicts: every printed number that differs</h2>',
+             "<p>One line per printed number whose value does not follow from the document's "
+             "own inputs or from correct physics, with pendulab's value and a link to its row "
+             "(the row gives the full explanation and the tolerance).</p>"]
+    for c in chapters:
+        diff = differing(c.rows)
+        parts.append(f'<h3><a href="#{c.anchor}">Seed {esc(c.seed)}</a>: {len(diff)} of '
+                     f"{c.checked} printed numbers differ</h3>")
+        parts.append('<ul class="verdicts">' + "".join(_verdict_line(r) for r in diff) + "</ul>")
+        derived = [r for r in c.rows if r.kind == "derived" and r.verdict != "agrees"]
+        if derived:
+            parts.append('<p class="muted">Also found (derived from printed numbers, not counted):'
+                         "</p><ul class=\"verdicts derived\">"
+                         + "".join(_verdict_line(r) for r in derived) + "</ul>")
+    parts.append("</section>")
+    return "".join(parts)
+
+
+def _closing(chapters: list[Chapter]) -> str:
+    rows = [[f'<a href="#{c.anchor}">{esc(c.seed)}</a>',
+             f'<a href="#seed-{c.seed}-replay">{esc(c.outcome)}</a>']
+            + [f'<span class="num">{v}</span>' for v in (c.checked, c.agree, c.differ, c.unchecked)]
+            for c in chapters]
+    return ('<section id="closing"><h2>Closing note</h2><p>Per seed: what its own controller, '
+            "replayed as printed on the nonlinear plant, does; and the printed numbers checked."
+            "</p>" + table(["seed", "replayed as printed", "printed", "agree", "differ",
+                            "unchecked"], rows, cls="closing") + "</section>")
 
 
 def check_target(out_dir: str | Path, *, force: bool = False) -> Path:

@@ -138,7 +138,22 @@ td.num { text-align: right; font-variant-numeric: tabular-nums; white-space: now
 tr.agrees td.verdict { color: var(--ok); font-weight: 600; }
 tr.differs td.verdict { color: var(--bad); font-weight: 600; }
 td.note { max-width: 38rem; color: #333a48; }
-nav ol { columns: 2; }
+nav ol.toc { padding-left: 1.4rem; margin: .3rem 0 1rem; }
+nav ol.toc > li { margin: .25rem 0; }
+nav .parts { font-size: .82rem; color: var(--muted); margin: .1rem 0 .2rem; line-height: 1.6; }
+nav .parts a { white-space: nowrap; }
+q.printed { font-family: ui-monospace, "DejaVu Sans Mono", monospace; font-size: .8rem;
+            background: #f4efe6; padding: 0 .2rem; quotes: "“" "”"; }
+details.inputs { font-size: .8rem; color: var(--muted); }
+ul.verdicts { padding-left: 1.2rem; margin: .2rem 0 .8rem; }
+ul.verdicts li { margin: .18rem 0; font-size: .9rem; }
+ul.verdicts .why { color: #333a48; }
+.num.bad { color: var(--bad); font-weight: 600; }
+.num.ok { color: var(--ok); font-weight: 600; }
+em.kind { color: var(--muted); font-size: .8rem; }
+tr.cmp { scroll-margin-top: 3rem; }
+tr.cmp:target { outline: 3px solid #c9a227; background: #fff8e1; }
+table.comparisons td:nth-child(6) { max-width: 16rem; font-size: .82rem; }
 figure { margin: .6rem 0 1.2rem; }
 figure img { max-width: 100%; height: auto; border: 1px solid var(--line); background: #fff; }
 figcaption { color: var(--muted); font-size: .85rem; }

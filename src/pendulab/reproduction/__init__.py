@@ -1,0 +1,109 @@
+"""Every number the seed documents print, next to what pendulab computes, with its place.
+
+Each seed module (:mod:`.seed000` … :mod:`.seed004`) builds its rows at call time from the plant
+library and the design, analysis and identification tools; the only typed-in numbers are the
+printed ones, read from ``pendulab/data/seed_numbers.csv`` with the line, section, equation or
+table that prints them (a test opens the seed texts and finds each there). A row's
+:attr:`~Comparison.kind` says whether its "published" column is a printed number
+(``published``, the only rows counted), a number derived from printed ones (``derived``),
+pendulab checking itself (``check``) or a printed input echoed (``input``); every difference
+carries its explanation (see ``shared/seeds/DIGEST.md``).
+
+>>> from pendulab.reproduction import seed_rows, counts
+>>> c = counts([r for r in seed_rows() if r.seed == "004"])  # doctest: +SKIP
+>>> c["unchecked"]  # doctest: +SKIP
+0
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from collections.abc import Callable
+from pathlib import Path
+
+from . import seed000, seed001, seed002, seed003, seed004
+from ._core import (
+    REGISTRY_CSV,
+    Comparison,
+    Kind,
+    Printed,
+    claim,
+    compare,
+    counts,
+    printed,
+    printed_numbers,
+    registry,
+)
+from ._pidtune import pid_tune_checks
+
+__all__ = ["Comparison", "Printed", "Kind", "SEEDS", "REGISTRY_CSV", "claim", "compare", "counts",
+           "differing", "format_rows", "pid_tune_checks", "printed", "printed_numbers", "registry",
+           "seed_rows", "seed_text", "seed_texts_dir"]
+
+#: seed -> (preset, function building its rows)
+SEEDS: dict[str, tuple[str, Callable[[], list[Comparison]]]] = {
+    "000": (seed000.PRESET, seed000.rows),
+    "001": (seed001.PRESET, seed001.rows),
+    "002": (seed002.PRESET, seed002.rows),
+    "003": (seed003.PRESET, seed003.rows),
+    "004": (seed004.PRESET, seed004.rows),
+}
+
+
+def seed_rows() -> list[Comparison]:
+    """Every row of every seed, in seed order."""
+    out: list[Comparison] = []
+    for key in sorted(SEEDS):
+        out.extend(SEEDS[key][1]())
+    return out
+
+
+def differing(rows: list[Comparison]) -> list[Comparison]:
+    """The published rows whose verdict is "differs" (what a reader checks first)."""
+    return [r for r in rows if r.kind == "published" and r.verdict != "agrees"]
+
+
+def seed_texts_dir() -> Path | None:
+    """Where the seed texts are: ``$PENDULAB_SEEDS``, else ``../shared/seeds`` beside the
+    repository checkout (None when neither exists, e.g. an installed package)."""
+    env = os.environ.get("PENDULAB_SEEDS")
+    cands = [Path(env)] if env else []
+    cands.append(Path(__file__).resolve().parents[4] / "shared" / "seeds")
+    return next((c for c in cands if c.is_dir()), None)
+
+
+def seed_text(seed: str) -> list[str] | None:
+    """The lines of seed *seed*'s text (None when the texts are not available)."""
+    from ..plants.registry import get_preset
+
+    d = seed_texts_dir()
+    if d is None:
+        return None
+    path = d / get_preset(SEEDS[seed][0]).seed
+    if not path.is_file():
+        return None
+    return path.read_text(encoding="utf-8").splitlines()
+
+
+def _fmt(v) -> str:
+    if isinstance(v, str):
+        return v
+    if isinstance(v, float) and math.isinf(v):
+        return "inf" if v > 0 else "-inf"
+    return f"{v:.6g}"
+
+
+def format_rows(rows: list[Comparison]) -> list[str]:
+    """Human-readable lines of a comparison table (for the terminal)."""
+    lines = [f"  {'item':<56} {'published':>12} {'pendulab':>12}  verdict"]
+    for r in rows:
+        rel = f" ({100 * r.rel_error:.2f} %)" if r.rel_error is not None else ""
+        tag = "" if r.kind == "published" else f" [{r.kind}]"
+        lines.append(f"  {r.item[:56]:<56} {_fmt(r.published)[:12]:>12} {_fmt(r.computed)[:12]:>12}  "
+                     f"{r.verdict}{rel}{tag}")
+        if r.where:
+            lines.append(f"      printed: {r.source}")
+        if r.note:
+            lines.append(f"      {'why' if r.verdict != 'agrees' else 'note'}: {r.note}")
+    return lines

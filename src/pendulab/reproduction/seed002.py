@@ -1,0 +1,269 @@
+"""002 — vertical-chassis robot: eq. (40), the specs, the analytic and tuned PID, eqs. (45)–(53)."""
+
+from __future__ import annotations
+
+import cmath
+import math
+from dataclasses import replace
+
+import numpy as np
+
+from ._core import Comparison, claim, compare, printed
+from ._tools import coeff_rows, pid_polys, unreduced_closed_loop
+
+__all__ = ["rows", "PRESET", "eq40", "tuned_gains"]
+
+SEED = "002"
+PRESET = "two-wheeled/vertical-chassis"
+
+
+def _f(v: float | None) -> float:
+    """A step-response figure as a float (nan when there is none)."""
+    return math.nan if v is None else float(v)
+
+
+def eq40() -> tuple[np.ndarray, np.ndarray]:
+    """Θ/V of eq. (40) as printed."""
+    v = {k: float(printed(f"002.eq40.{k}").value) for k in ("num", "s2", "s0")}
+    return np.array([v["num"]]), np.array([v["s2"], 0.0, v["s0"]])
+
+
+def tuned_gains() -> tuple[float, float, float]:
+    """The software-tuned Kp, Ki, Kd of §4.1.4."""
+    return tuple(float(printed(f"002.s414.{k}").value) for k in ("Kp", "Ki", "Kd"))  # type: ignore[return-value]
+
+
+def rows() -> list[Comparison]:
+    """Every row of seed 002."""
+    return plant_rows() + spec_rows() + analytic_rows() + tuned_rows() + firmware_rows()
+
+
+def plant_rows() -> list[Comparison]:
+    """eq. (40) against the plant library; its RHP pole."""
+    from ..lti import tf_summary
+    from ..plants.registry import get_plant
+
+    p = printed
+    plant = get_plant("two-wheeled", preset=PRESET)
+    tf = tf_summary(plant.transfer_functions()["theta"])
+    pr = plant.params.values()
+    # eq. (39)'s scaling writes the numerator as CM·m·l (gear "gain" × body mass × COM height)
+    num39 = pr["CM"] * pr["mb"] * pr["l"]
+    k = num39 / tf.num[-1]
+    inputs = (p("002.s3.mass"), p("002.s3.height"), p("002.s3.gear"))
+    n_rhp = int(sum(1 for z in tf.poles if z.real > 1e-9))
+    return [
+        compare(SEED, "eq. (40) numerator = CM·m·l in eq. (39)'s scaling", p("002.eq40.num"), num39,
+                rtol=1e-4, where=inputs, note="48 × 0.33 kg × 0.0725 m (half the 145 mm height)"),
+        compare(SEED, "eq. (40) denominator s² coefficient (same scaling)", p("002.eq40.s2"),
+                tf.den[0] * k, note="agreement only shows consistency: the preset's body inertia "
+                "is back-solved from this number (002 never states it)"),
+        compare(SEED, "eq. (40) denominator constant (same scaling)", p("002.eq40.s0"), tf.den[2] * k,
+                rtol=0.01, tolerance="1 % (printed with 2 digits)",
+                where=(p("002.s3.mass"), p("002.s3.cart"), p("002.s3.height"))),
+        compare(SEED, "right-half-plane poles of eq. (40) (§4.1.1, Fig. 17)", p("002.s411.rhp"), n_rhp,
+                note=f"pendulab's poles ±{abs(tf.poles[0]):.4g} rad/s; the printed eq. (40) has "
+                f"±{math.sqrt(-float(p('002.eq40.s0').value) / float(p('002.eq40.s2').value)):.5g} "
+                "(its constant 0.0914 is printed 0.091)"),
+    ]
+
+
+def _spec():
+    from ..analysis.specs import dominant_pole, wn_from_settling, zeta_from_overshoot
+
+    zeta = zeta_from_overshoot(float(printed("002.s412.overshoot").value))
+    wn = wn_from_settling(float(printed("002.s412.settling").value), zeta)
+    return zeta, wn, dominant_pole(zeta, wn)
+
+
+def spec_rows() -> list[Comparison]:
+    """eqs. (41)–(43): ζ, ωn and s1 from Mp = 3 %, ts = 0.2 s."""
+    p = printed
+    zeta, wn, s1 = _spec()
+    specs = (p("002.s412.overshoot"), p("002.s412.settling"))
+    return [
+        compare(SEED, "eq. (41) ζ for Mp = 3 %", p("002.eq41.zeta"), zeta, rtol=5e-4, where=specs,
+                why=f"ζ = {zeta:.4f}: a misprint (eq. 42 itself uses 0.7448)"),
+        compare(SEED, "ζ used in eq. (42)", p("002.eq42.zeta"), zeta, rtol=5e-4, where=specs),
+        compare(SEED, "eq. (42) ωn = 4/(ζ ts) (rad/s)", p("002.eq42.wn"), wn, rtol=5e-4, where=specs),
+        compare(SEED, "eq. (43) s1 real part", p("002.eq43.re"), s1.real, rtol=5e-4, where=specs),
+        compare(SEED, "eq. (43) s1 imaginary part", p("002.eq43.im"), s1.imag, rtol=5e-4, where=specs),
+        compare(SEED, "eq. (43) angle of s1 (deg)", p("002.eq43.angle"), math.degrees(cmath.phase(s1)),
+                rtol=5e-5, where=specs),
+    ]
+
+
+def analytic_rows() -> list[Comparison]:
+    """eq. (45) Gmf, eq. (47) Gmf(s1), eqs. (48)-(50) gains, eq. (51) and its step response."""
+    from ..design.pid import pid_analytic
+
+    p = printed
+    ng, dg = eq40()
+    zeta, wn, s1 = _spec()
+    # eq. (44)-(45): Gmf = G/(1 + G), computed unreduced as 002 prints it
+    nmf, dmf = np.polymul(ng, dg), np.polymul(dg, np.polyadd(dg, ng))
+    out = coeff_rows(SEED, "eq. (45) Gmf = G/(1+G)", {
+        "002.eq45.n2": nmf[-3], "002.eq45.n0": nmf[-1], "002.eq45.d4": dmf[0], "002.eq45.d2": dmf[2],
+        "002.eq45.d0": dmf[4]}, where_printed="s", note="G/(1 + G) unreduced: the factor "
+        "(−2.172e-4 s² + 0.091) is common to numerator and denominator")
+    g_mf = complex(np.polyval(nmf, s1) / np.polyval(dmf, s1))
+    g_pl = complex(np.polyval(ng, s1) / np.polyval(dg, s1))
+    out += [
+        compare(SEED, "eq. (47) |Gmf(s1)|", p("002.eq47.mag"), abs(g_mf), rtol=1e-3,
+                where=(p("002.eq45.d4"),)),
+        compare(SEED, "eq. (47) angle of Gmf(s1) (deg)", p("002.eq47.angle"),
+                math.degrees(cmath.phase(g_mf)), rtol=1e-3,
+                why=f"the angle is {math.degrees(cmath.phase(g_mf)):.5g}°: the sign is lost (and the "
+                "method needs the plant's G(s1) = "
+                f"{abs(g_pl):.4g}∠{math.degrees(cmath.phase(g_pl)):.4g}°, not the closed loop's)"),
+        compare(SEED, "angle of Gmf(s1) as used in eq. (48) (deg)", p("002.eq48.angle"),
+                float(p("002.eq47.angle").value), rtol=1e-5, where=(p("002.eq47.angle"),),
+                why="eq. (48) copies eq. (47)'s 7.26087° as 7.20687° (two digits swapped)"),
+    ]
+    Ki = float(p("002.s413.Ki").value)
+    d = pid_analytic((ng, dg), overshoot=float(p("002.s412.overshoot").value),
+                     settling=float(p("002.s412.settling").value), kind="PID", Ki=Ki)
+    why = ("not reproducible: applied to the plant G(s1) (pendulab.design.pid_analytic) the "
+           "method gives this; 002 used Gmf(s1), the wrong sign of its angle, and eq. (48) "
+           "substitutes the angle for its cosine")
+    out += [
+        compare(SEED, "analytic PID Kp, eq. (48) (Ki = −0.1 fixed)", p("002.eq48.Kp"), d.gains.Kp,
+                why=why, where=(p("002.s413.Ki"),)),
+        compare(SEED, "analytic PID Kd, eq. (49) (Ki = −0.1 fixed)", p("002.eq49.Kd"), d.gains.Kd,
+                why=why, where=(p("002.s413.Ki"),)),
+    ]
+    gains = (p("002.eq48.Kp"), p("002.s413.Ki"), p("002.eq49.Kd"))
+    Kp_pr, Kd_pr = float(p("002.eq48.Kp").value), float(p("002.eq49.Kd").value)
+    nc, dc = pid_polys(Kp_pr, Ki, Kd_pr)
+    N, D = unreduced_closed_loop(nc, dc, ng, dg)
+    out += coeff_rows(SEED, "eq. (51) F", {
+        "002.eq51.n5": N[0], "002.eq51.n4": N[1], "002.eq51.n3": N[2], "002.eq51.n2": N[3],
+        "002.eq51.n1": N[4], "002.eq51.d6": D[0], "002.eq51.d4": D[2], "002.eq51.d2": D[4]},
+        where_printed="s", note="CG/(1+CG) unreduced with the printed gains (50)")
+    out += _step_rows(nc, dc, ng, dg, gains)
+    return out
+
+
+def _step_rows(nc, dc, ng, dg, gains) -> list[Comparison]:
+    """§4.1.3's reading of Fig. 19 (the printed analytic gains)."""
+    import control
+
+    from ..analysis.stepinfo import stepinfo
+
+    p = printed
+    nL = np.polymul(nc, ng)
+    char = np.polyadd(np.polymul(dc, dg), nL)
+    T = control.tf(nL, char)
+    info = stepinfo(T)
+    cl = np.roots(char)
+    slow = cl[np.argmax(cl.real)]
+    y05 = float(control.step_response(T, np.linspace(0.0, 0.05, 2001)).outputs[-1])
+    tail = (f"a slow closed-loop pole at s = {slow.real:.3g} (time constant {-1 / slow.real:.0f} s) "
+            "whose tail sits near 1.02 for seconds; the final value is exactly 1 (Ki ≠ 0)")
+    return [
+        compare(SEED, "Fig. 19 peak of the step response (analytic gains)", p("002.s413.peak"),
+                _f(info.Peak), where=gains, rtol=0.01, tolerance="1 % (read off a plot)"),
+        compare(SEED, "Fig. 19 time of the peak (s)", p("002.s413.peak_time"), _f(info.PeakTime),
+                rtol=0.1, where=gains, tolerance="10 % (\"aproximadamente\")"),
+        compare(SEED, "Fig. 19 level the response 'stabilizes' at (value at 0.05 s)",
+                p("002.s413.plateau"), y05, rtol=0.01, where=gains, tolerance="1 %",
+                note="not a steady state: " + tail),
+        compare(SEED, "steady-state error of the analytic design (%)", p("002.s413.error"),
+                100.0 * abs(1.0 - _f(info.SteadyStateValue)), atol=0.05, where=gains,
+                why="the steady-state error is 0: the '2 % error' is " + tail),
+        compare(SEED, "time the response 'stabilizes' (s), analytic gains (2 % band)",
+                p("002.s413.settled"), _f(info.SettlingTime), rtol=0.1, where=gains,
+                tolerance="10 % (\"aproximadamente\")",
+                why=f"it enters the ±2 % band of its final value 1 at {info.SettlingTime:.3g} s"),
+    ]
+
+
+def tuned_rows() -> list[Comparison]:
+    """§4.1.4: the software-tuned PID, eq. (52) and its step response; eq. (53)."""
+    import control
+
+    from ..analysis.stepinfo import stepinfo
+    from ..design.discretize import discretize
+
+    p = printed
+    ng, dg = eq40()
+    Kp, Ki, Kd = tuned_gains()
+    gains = (p("002.s414.Kp"), p("002.s414.Ki"), p("002.s414.Kd"))
+    nc, dc = pid_polys(Kp, Ki, Kd)
+    N, D = unreduced_closed_loop(nc, dc, ng, dg)
+    out = coeff_rows(SEED, "eq. (52) Ff", {
+        "002.eq52.n5": N[0], "002.eq52.n4": N[1], "002.eq52.n3": N[2], "002.eq52.n2": N[3],
+        "002.eq52.n1": N[4], "002.eq52.d6": D[0], "002.eq52.d4": D[2], "002.eq52.d2": D[4]},
+        where_printed="s", note="CG/(1+CG) unreduced with the tuned gains")
+    nL = np.polymul(nc, ng)
+    char = np.polyadd(np.polymul(dc, dg), nL)
+    info = stepinfo(control.tf(nL, char))
+    out += [
+        compare(SEED, "software-tuned PID overshoot (%)", p("002.s414.overshoot"),
+                _f(info.Overshoot), rtol=0.02, where=gains, tolerance="2 % (printed 13 %)"),
+        compare(SEED, "software-tuned PID time of the overshoot (s)", p("002.s414.peak_time"),
+                _f(info.PeakTime), rtol=0.1, where=gains, tolerance="10 % (\"aproximadamente\")",
+                why=f"the peak is at {info.PeakTime:.4f} s (read off Fig. 20?)"),
+        compare(SEED, "eq. (52) steady-state error (%)", p("002.s414.error"),
+                100.0 * abs(1.0 - _f(info.SteadyStateValue)), atol=1e-6, where=gains),
+        compare(SEED, "eq. (52) settling time (s)", p("002.s414.settling"),
+                _f(info.SettlingTime), rtol=0.1, where=gains, tolerance="10 % (\"aproximadamente\")",
+                why=f"the 2 % settling time of eq. (52) is {info.SettlingTime:.3g} s"),
+    ]
+    # eq. (53): ZOH of (52) with its common factor s cancelled (5th order, as printed)
+    T = float(p("002.s415.T").value)
+    Fd = discretize(control.tf(N[:-1], D[:-1]), dt=T, method="zoh")
+    bz = np.atleast_1d(np.asarray(Fd.num[0][0], dtype=float))
+    az = np.atleast_1d(np.asarray(Fd.den[0][0], dtype=float))
+    bz, az = bz / az[0], az / az[0]
+    bz = bz[-5:]
+    note53 = ("ZOH at T = 1 ms of eq. (52) with its common factor s cancelled (pendulab.design."
+              "discretize); (52)'s other common factor (−2.172e-4 s² + 0.091) stays, so (53) keeps a "
+              "pole at z = e^{0.0205} = 1.0207 that only an exact zero cancels")
+    out += coeff_rows(SEED, "eq. (53) Ffz", {
+        "002.eq53.n4": bz[0], "002.eq53.n3": bz[1], "002.eq53.n2": bz[2], "002.eq53.n1": bz[3],
+        "002.eq53.n0": bz[4], "002.eq53.d4": az[1], "002.eq53.d3": az[2], "002.eq53.d2": az[3],
+        "002.eq53.d1": az[4], "002.eq53.d0": az[5]}, where_printed="z", rtol=2e-3, note=note53,
+        why="")
+    # printed (53) at its 4 digits: poles and whether the near-cancellation survives
+    den53 = [1.0] + [float(p(f"002.eq53.{k}").value) for k in ("d4", "d3", "d2", "d1", "d0")]
+    worst = float(np.max(np.abs(np.roots(den53))))
+    out = [replace(r, verdict="differs", note=f"the ZOH gives {bz[0]:.4f}: 0.2217 reads as a "
+                   "misprint of it. " + r.note)
+           if r.where[0].key == "002.eq53.n4" and r.verdict == "differs" else r for r in out]
+    out.append(claim(
+        SEED, "eq. (53) as printed keeps the step response of eq. (52) (Fig. 21)",
+        p("002.s415.kept"), f"largest |pole| {worst:.4f}", worst < 1.0,
+        where=(*(p(f"002.eq53.{k}") for k in ("d4", "d3", "d2", "d1", "d0")), p("002.s415.T")),
+        why=f"the printed 4-digit (53) has a pole at |z| = {worst:.4f}: rounding loses the "
+        "cancellation of (52)'s common unstable factor, so as printed it is unstable (and its left "
+        "side reads F_fz(s)); with exact coefficients (rows above) the sampled loop keeps (52)'s "
+        "response", tolerance="|z| < 1"))
+    return out
+
+
+def firmware_rows() -> list[Comparison]:
+    """The firmware's complementary-filter α (derived from its lines, not printed)."""
+    from ..estimation.complementary import ComplementaryFilter
+
+    p = printed
+    tau, dt_ms = float(p("002.fw.tau").value), float(p("002.fw.dt").value)
+    as_coded = tau / (tau + dt_ms)
+    right = ComplementaryFilter(T=tau, dt=dt_ms / 1000.0).alpha
+    return [compare(
+        SEED, "firmware complementary-filter α = tal/(tal + timeStep), timeStep = 10 (ms)",
+        as_coded, right, kind="derived",
+        where=(p("002.fw.alpha"), p("002.fw.tau"), p("002.fw.dt")),
+        why=f"the firmware computes α with timeStep = 10 in milliseconds: {as_coded:.4f}, trusting "
+        f"the accelerometer {100 * (1 - as_coded):.0f} % per step; with dt = 0.010 s α = {right:.4f}")]
+
+
+def tuner_loop() -> dict[str, float]:
+    """Phase margin, crossover and Ti/Td of the software-tuned loop (for the pid-tune table)."""
+    from ..analysis.margins import stability_margins
+
+    ng, dg = eq40()
+    Kp, Ki, Kd = tuned_gains()
+    m = stability_margins((np.polymul([Kd, Kp, Ki], ng), np.polymul([1.0, 0.0], dg)))
+    return {"phase_margin": m.phase_margin, "crossover": m.gain_crossover or math.nan,
+            "ti_td": (Kp / Ki) / (Kd / Kp)}
