@@ -24,11 +24,11 @@ from __future__ import annotations
 import cmath
 import math
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 
-from ..errors import DesignError, DimensionError, ParameterError
+from ..errors import DesignError, DimensionError, ParameterError, unknown
 
 __all__ = [
     "RSTDesign",
@@ -207,6 +207,21 @@ class RSTDesign:
         """JSON-friendly summary."""
         return {"R": self.R.tolist(), "S": self.S.tolist(), "T": self.T}
 
+    def controller(self, dt: float | None = None, *, output: str | int, setpoint: float = 0.0,
+                   wrap: bool = False):
+        """The runtime RST controller (:class:`pendulab.controllers.RST`): ``S u = T r - R y`` on
+        ``y = y[output]``, at the design's sample time (``dt`` must agree with it when given)."""
+        from ..controllers import RST
+
+        if self.dt is not None:
+            if dt is not None and abs(dt - self.dt) > 1e-12 * self.dt:
+                raise DesignError(f"the RST was designed for dt = {self.dt:g} s, not {dt:g} s")
+            dt = self.dt
+        if dt is None:
+            raise DesignError("dt: the design does not know its sample time; pass controller(dt=...)")
+        return RST(R=list(self.R), S=list(self.S), T=[float(self.T)], dt=dt, output=output,
+                   setpoint=setpoint, wrap=wrap)
+
 
 def rst_place(
     A: Any,
@@ -216,6 +231,7 @@ def rst_place(
     aux_poles: Any = (),
     integrator: bool = False,
     dt: float | None = None,
+    reference: Literal["tracking", "regulation"] = "tracking",
 ) -> RSTDesign:
     """RST pole placement from ``A``, ``B`` (q⁻¹ coefficient lists) and desired ``P``.
 
@@ -233,6 +249,11 @@ def rst_place(
         Put ``1 - q^{-1}`` in S (zero steady-state error to steps and constant disturbances).
     dt : float, optional
         Sampling period, s (kept for the closed-loop model).
+    reference : {"tracking", "regulation"}
+        ``tracking``: ``T = P(1)/B(1)``, unit static gain from ``r`` to ``y`` (needs
+        ``B(1) != 0``).  ``regulation``: ``T = R(1)``, so ``S u = -R (y - r)`` in steady state:
+        the loop holds ``y`` at ``r`` with zero input at rest -- a crane's rod hanging at pi,
+        whose angle has zero static gain from the carriage force.
 
     Raises
     ------
@@ -259,11 +280,17 @@ def rst_place(
     Aeff = np.convolve(A, [1.0, -1.0]) if integrator else A
     S1, R = solve_diophantine(Aeff, B, P)
     S = np.convolve(S1, [1.0, -1.0]) if integrator else S1
-    B1 = float(np.sum(B))
-    if abs(B1) < 1e-14 * max(1.0, float(np.sum(np.abs(B)))):
-        raise DesignError("B(1) = 0: the plant has zero static gain, no T gives tracking")
     cl = closed_loop_polynomial(A, B, R, S)
-    T = float(np.sum(cl)) / B1
+    if reference == "regulation":
+        T = float(np.sum(R))
+    elif reference == "tracking":
+        B1 = float(np.sum(B))
+        if abs(B1) < 1e-14 * max(1.0, float(np.sum(np.abs(B)))):
+            raise DesignError("B(1) = 0: the plant has zero static gain, no T gives tracking "
+                              "(reference='regulation' holds the output at its set point instead)")
+        T = float(np.sum(cl)) / B1
+    else:
+        raise unknown("RST reference", str(reference), ("tracking", "regulation"))
     poles = polynomial_roots(cl)
     stable = bool(np.all(np.abs(poles) < 1.0 - 1e-12))
     return RSTDesign(R=R, S=S, T=T, A=A, B=B, P=P, closed_loop_poles=poles, stable=stable, dt=dt)
@@ -292,8 +319,10 @@ def rst_from_continuous(
     wn: float,
     aux_poles: Any = (),
     integrator: bool = False,
+    reference: Literal["tracking", "regulation"] = "tracking",
 ) -> RSTDesign:
-    """ZOH-discretize ``num/den`` (descending powers of s), map ζ, ωn to ``P`` and place.
+    """ZOH-discretize ``num/den`` (descending powers of s), map ζ, ωn to ``P`` and place
+    (``reference`` as :func:`rst_place`).
 
     The ZOH model :math:`B(z)/A(z)` is rewritten in :math:`q^{-1}`: with
     :math:`\\deg A = n`, ``A = [1, a1..an]`` and ``B`` aligned as ``[0, b1, ..., bn]`` (a
@@ -316,4 +345,4 @@ def rst_from_continuous(
         raise DesignError("the plant has direct feedthrough; RST here needs a strictly proper plant")
     B[0] = 0.0
     P = desired_polynomial(zeta=zeta, wn=wn, dt=dt)
-    return rst_place(A, B, P, aux_poles=aux_poles, integrator=integrator, dt=dt)
+    return rst_place(A, B, P, aux_poles=aux_poles, integrator=integrator, dt=dt, reference=reference)
