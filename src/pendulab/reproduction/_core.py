@@ -50,7 +50,7 @@ class Printed:
     line : int
         1-based line of the seed text file that prints it.
     place : str
-        Section, equation or table (``"Table 8"``, ``"eq. (184)"``, ``"firmware l. 214"``).
+        Section, equation or table (``"Table 8"``, ``"eq. (184)"``, ``"firmware (code line 214)"``).
     value : float or str
         What the rows compare: the number in SI-like units (``6.95 mH`` is ``6.95e-3``), or a
         word for a printed claim (``"stabilizes"``).
@@ -214,7 +214,8 @@ def compare(
     if kind == "published" and not src:
         raise ValueError(f"{item}: a published row needs the place its number is printed")
     c = float(computed)
-    rel = abs(c - pv) / abs(pv) if pv != 0 else None
+    # a relative error says nothing when either side is 0 (then only atol decides)
+    rel = abs(c - pv) / abs(pv) if pv != 0 and c != 0 else None
     ok = math.isfinite(c) and abs(c - pv) <= max(rtol * abs(pv), atol)
     text = note if ok else " ".join(x for x in (why, note) if x)
     return Comparison(seed, item, pv, c, "agrees" if ok else "differs", rel, text, kind,

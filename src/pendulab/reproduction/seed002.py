@@ -61,6 +61,11 @@ def plant_rows() -> list[Comparison]:
         compare(SEED, "eq. (40) denominator constant (same scaling)", p("002.eq40.s0"), tf.den[2] * k,
                 rtol=0.01, tolerance="1 % (printed with 2 digits)",
                 where=(p("002.s3.mass"), p("002.s3.cart"), p("002.s3.height"))),
+        compare(SEED, "poles ±√(0.091/2.172e-4) of the printed eq. (40) (Fig. 17; rad/s)",
+                math.sqrt(-float(p("002.eq40.s0").value) / float(p("002.eq40.s2").value)),
+                float(max(abs(z) for z in tf.poles)), kind="derived",
+                where=(p("002.eq40.s0"), p("002.eq40.s2")),
+                note="not printed as numbers (Fig. 17 plots them); pendulab's are the plant's own"),
         compare(SEED, "right-half-plane poles of eq. (40) (§4.1.1, Fig. 17)", p("002.s411.rhp"), n_rhp,
                 note=f"pendulab's poles ±{abs(tf.poles[0]):.4g} rad/s; the printed eq. (40) has "
                 f"±{math.sqrt(-float(p('002.eq40.s0').value) / float(p('002.eq40.s2').value)):.5g} "
