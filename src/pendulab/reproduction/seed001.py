@@ -239,7 +239,8 @@ def swingup_rows() -> list[Comparison]:
         claim(SEED, "the experiment's swing-up gain Ksw = −50 (§5) has the energy-adding sign",
               p("001.s5.ksw"), "negative" if caught_o is not None and caught is None else "?",
               bool(caught_o is not None and caught is None and float(p("001.s5.ksw").value) < 0),
-              note="negative like the sign that works in simulation; −50 is in PWM counts/rad⁵ "
+              note="negative like the sign that works in simulation (if the rig and the model "
+              "share their sign convention, which 001 does not state); −50 is in PWM counts/rad⁵ "
               "(firmware: gain·δ⁵ → counts), i.e. −0.49 V/rad⁵ — not the simulated 0.031 V/rad⁵",
               why="the experiment's sign is not the one that adds energy in the model",
               tolerance="sign"),
