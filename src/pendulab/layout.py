@@ -55,6 +55,7 @@ IMU_INC_SCALE = 38  # gyro increment = rate * dt * scale (002: dt in ms: 1000)
 IMU_X0 = 39  # estimate before the first sample (002: prevAngle = 0) ...
 IMU_HAS_X0 = 40  # ... if 1 (else the first estimate is the accelerometer angle)
 DZ_OFFSET = 41  # actuator: a non-zero command gets this added to its magnitude (002's +-200 counts)
+DRIFT_TOL = 42  # a base rate above this (its unit), of one sign and not decaying, is a runaway
 CFG_SIZE = 48
 
 # --- sensors: int64 per state mode + float64 per state parameters --------------------------

@@ -137,7 +137,7 @@ def _cli(argv):
 
 def test_cli_json(tmp_path, capsys):
     out = tmp_path / "o"
-    rc = _cli([str(EXAMPLES / "vertical-chassis-firmware.toml"), "--target", "arduino-esp32", "--out",
+    rc = _cli([str(EXAMPLES / "seeds/002-as-printed.toml"), "--target", "arduino-esp32", "--out",
                str(out), "--json"])
     assert rc == 0
     s = json.loads(capsys.readouterr().out)
@@ -146,10 +146,10 @@ def test_cli_json(tmp_path, capsys):
     from pendulab.errors import OutputExistsError
 
     with pytest.raises(OutputExistsError, match="not empty"):  # the library speaks of the directory
-        _cli([str(EXAMPLES / "vertical-chassis-firmware.toml"), "--out", str(out)])
+        _cli([str(EXAMPLES / "seeds/002-as-printed.toml"), "--out", str(out)])
     from pendulab.cli import main  # ... and the command line of its flag
 
-    assert main(["codegen", str(EXAMPLES / "vertical-chassis-firmware.toml"), "--out", str(out)]) == 2
+    assert main(["codegen", str(EXAMPLES / "seeds/002-as-printed.toml"), "--out", str(out)]) == 2
     assert "use --force" in capsys.readouterr().err
 
 

@@ -140,14 +140,15 @@ def test_sensors_encoder_fd_gyro_imu(tmp_path, rng):
     assert err == 0.0  # same operations in the same order: bit-identical
 
 
-@pytest.mark.parametrize("example", ["reaction-wheel-swingup", "vertical-chassis-firmware", "crane-damping"])
+@pytest.mark.parametrize("example", ["reaction-wheel-swingup", "seeds/002-as-printed", "seeds/004-as-printed",
+                                     "crane-damping"])
 def test_example_scenarios(tmp_path, rng, example):
     from pathlib import Path
 
     from pendulab.sim.scenario import load_scenario
 
     root = Path(__file__).resolve().parents[2] / "examples"
-    with pytest.warns(UserWarning) if example == "vertical-chassis-firmware" else _nullcontext():
+    with pytest.warns(UserWarning) if example == "seeds/002-as-printed" else _nullcontext():
         sc = load_scenario(root / f"{example}.toml")
         sc = _noiseless(sc)
         code = generate(sc)

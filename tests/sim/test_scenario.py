@@ -34,7 +34,7 @@ def test_reaction_wheel_swings_up_and_holds():
 
 def test_vertical_chassis_firmware_falls_and_fixed_balances():
     root = Path(__file__).parents[2] / "examples"
-    bad = load_scenario(root / "vertical-chassis-firmware.toml").simulate()
+    bad = load_scenario(root / "seeds/002-as-printed.toml").simulate()
     good = load_scenario(root / "vertical-chassis-fixed.toml").simulate()
     assert bad.metrics["fell_at"] is not None
     assert good.metrics["fell_at"] is None

@@ -10,7 +10,7 @@ from pathlib import Path
 DEMO_SCENARIOS: dict[str, tuple[str, ...]] = {
     "two-wheeled/drone": ("drone-lqr.toml",),
     "reaction-wheel/bike-disc": ("reaction-wheel-swingup.toml", "reaction-wheel-swingup-001-law.toml"),
-    "two-wheeled/vertical-chassis": ("vertical-chassis-firmware.toml", "vertical-chassis-fixed.toml"),
+    "two-wheeled/vertical-chassis": ("seeds/002-as-printed.toml", "vertical-chassis-fixed.toml"),
     "crane/printer-rail": ("crane-damping.toml",),
     "furuta/srv02-high-gear": ("furuta-lqr.toml",),
 }

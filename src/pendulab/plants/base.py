@@ -92,6 +92,9 @@ class Plant:
     #: the base's rate (cart speed, wheel speed, arm rate): a run whose pendulum holds while this
     #: keeps running away does not "hold" (None: nothing to watch)
     drift_rate: ClassVar[str | None] = None
+    #: ... and the speed of it that counts as running away (its unit; a slow creep or a dither
+    #: below this is not a runaway)
+    drift_tol: ClassVar[float] = 0.05
     #: does the input's effect on the pendulum scale with cos(angle)? (swing-up energy law)
     swing_uses_cos: ClassVar[bool] = True
     #: preset whose values are used when no parameters are given (None: dataclass defaults)

@@ -120,6 +120,7 @@ class CartPole(Plant):
     signals = CART_SIGNALS
     measured = ("x", "theta")
     drift_rate = "x_dot"  # the base rate watched by the run verdict (a runaway base)
+    drift_tol = 0.02  # m/s: 2 cm/s
     equilibria = (
         Equilibrium("upright", {"theta": 0.0}, "pendulum up (unstable)"),
         Equilibrium("down", {"theta": math.pi}, "pendulum hanging (stable)"),

@@ -127,6 +127,7 @@ class Furuta(Plant):
     }
     measured = ("theta", "alpha")
     drift_rate = "theta_dot"  # the base rate watched by the run verdict (a runaway base)
+    drift_tol = 0.1  # rad/s of the arm
     equilibria = (
         Equilibrium("upright", {"alpha": 0.0}, "pendulum up (unstable)"),
         Equilibrium("down", {"alpha": math.pi}, "pendulum hanging (stable)"),

@@ -144,6 +144,7 @@ class ReactionWheel(Plant):
     }
     measured = ("theta", "phi_dot")
     drift_rate = "phi_dot"  # the base rate watched by the run verdict (a runaway base)
+    drift_tol = 5.0  # rad/s: about 50 rpm of the wheel
     equilibria = (
         Equilibrium("upright", {"theta": 0.0}, "pendulum up (unstable)"),
         Equilibrium("down", {"theta": math.pi}, "pendulum hanging (stable)"),

@@ -156,6 +156,7 @@ class TwoWheeled(Plant):
     }
     measured = ("theta", "theta_dot", "phi")
     drift_rate = "phi_dot"  # the base rate watched by the run verdict (a runaway base)
+    drift_tol = 1.0  # rad/s of the wheel: a few cm/s
     equilibria = (Equilibrium("upright", {"theta": 0.0}, "body up (unstable)"),)
 
     def energy_constants(self) -> tuple[float, float]:

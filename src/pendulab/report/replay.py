@@ -1,26 +1,57 @@
-"""HOOK — each seed's controller replayed *as printed* next to the corrected design.
+"""Each seed's controller replayed *as printed* next to the corrected design.
 
-Issue 12, item 1 (the simulation side) fills :func:`replay`: for a seed it runs the document's
-own controller exactly as printed (gains, units, sample time, filters, saturation, firmware
-quirks; scenario files ``examples/seeds/*-as-printed.toml``) and the corrected design on the
-nonlinear plant, and returns one overlay figure (same axes, every axis with its unit) and one
-line saying what happens and why. The report shows it in each chapter's "Replayed as printed"
-part and the outcome line in the closing note; until then both say it is not replayed yet.
+For every seed, ``examples/seeds/<seed>-as-printed.toml`` runs the document's own controller
+exactly as printed (gains, units, sample time, filters, saturation, firmware quirks; what the
+document does not print is stated in the file's description) on the nonlinear plant, and a
+corrected design runs beside it (:data:`PAIRS`).  :func:`replay` simulates both, overlays them on
+the same axes (pendulum angle error in degrees, input in its unit) and states in one line what
+happens and why; the report shows it in each chapter's "Replayed as printed" part and the outcome
+in the closing note.
 
 Contract (what :mod:`pendulab.report.build` relies on):
 
-* ``replay(seed, runs)`` returns a :class:`Replay` or ``None``; *runs* are the chapter's
-  already simulated :class:`~pendulab.report.simulation.SimRun` (reuse them if the scenarios
-  are among the seed's examples);
-* it must not raise for a seed it does not cover (return ``None``);
+* ``replay(seed, runs)`` returns a :class:`Replay` or ``None``; *runs* are the chapter's already
+  simulated runs (unused: the replays have their own scenarios);
+* it does not raise for a seed it does not cover (``None``);
 * ``Replay.png`` is a complete PNG; ``Replay.outcome`` is one line of plain text.
 """
 
 from __future__ import annotations
 
+import io
+import math
+import warnings
 from dataclasses import dataclass
+from pathlib import Path
 
-__all__ = ["Replay", "replay"]
+__all__ = ["Replay", "replay", "PAIRS", "WHY"]
+
+#: seed -> (as-printed scenario, corrected scenario), relative to examples/
+PAIRS: dict[str, tuple[str, str]] = {
+    "000": ("seeds/000-as-printed.toml", "drone-lqr.toml"),
+    "001": ("seeds/001-as-printed.toml", "reaction-wheel-swingup-001-law.toml"),
+    "002": ("seeds/002-as-printed.toml", "vertical-chassis-fixed.toml"),
+    "003": ("seeds/003-as-printed.toml", "seeds/003-corrected.toml"),
+    "004": ("seeds/004-as-printed.toml", "furuta-lqr.toml"),
+}
+
+#: why the printed controller does what it does (the numbers in the outcome line are measured)
+WHY: dict[str, str] = {
+    "000": "its Table 8 PID was tuned on eq. (184), whose sign errors change the plant: on the "
+           "corrected drone the same gains leave a closed-loop pole in the right half-plane, "
+           "whichever sign convention U has",
+    "001": "its pole-placement gains, designed for a continuous loop, are unstable once sampled "
+           "(spectral radius 1.215 at 1 kHz, 21.5 at 10 ms): the swing-up brings the pendulum up "
+           "but the stabilizer cannot keep it",
+    "002": "the milliseconds-for-seconds filter (alpha = 0.0698 and a gyro increment 1000x too "
+           "large), the 93 deg added every step and the +-200-count offset make the first "
+           "command a full push",
+    "003": "the printed r0, r1, s1 do not solve its own Diophantine equation: the loop they make "
+           "is unstable and the +-70 saturation turns it into a growing swing",
+    "004": "a PD on the pendulum angle alone leaves the arm free: the closed loop keeps a slow "
+           "unstable pole (+0.70 1/s), so the pendulum is held for a few seconds while the arm "
+           "runs away",
+}
 
 
 @dataclass(frozen=True)
@@ -34,7 +65,7 @@ class Replay:
     outcome : str
         One line: what the printed controller does on the nonlinear plant and why.
     printed_scenario, corrected_scenario : str
-        Scenario file names (``examples/seeds/...``).
+        Scenario file names (``examples/...``).
     caption : str
         Figure caption.
     """
@@ -46,7 +77,77 @@ class Replay:
     caption: str = ""
 
 
-def replay(seed: str, runs) -> Replay | None:
-    """The seed's controller replayed as printed vs corrected, or None (not implemented yet)."""
-    del seed, runs
-    return None
+def _examples() -> Path | None:
+    from .simulation import default_examples_dir
+
+    return default_examples_dir()
+
+
+def _run(path: Path):
+    from ..sim.scenario import load_scenario
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        sc = load_scenario(path)
+        return sc, sc.simulate()
+
+
+def _what(r) -> str:
+    m = r.metrics
+    if m["fell_at"] is not None:
+        return f"falls at {m['fell_at']:.3g} s"
+    if m["holds"]:
+        return "holds"
+    why = m["verdict"].replace("does not hold: ", "")
+    if m["final_abs_angle"] > 0.2:
+        return (f"never stays at the reference ({math.degrees(m['final_abs_angle']):.0f} deg off at "
+                f"the end of {r.t[-1]:.0f} s; {why})")
+    return f"does not hold ({why})"
+
+
+def outcome_line(seed: str, printed, corrected) -> str:
+    """One line: the printed controller's measured outcome, why, and the corrected design's."""
+    return (f"As printed it {_what(printed)}: {WHY[seed]}; the corrected design "
+            f"{_what(corrected)}.")
+
+
+def overlay_png(printed, corrected, *, title: str) -> bytes:
+    """Pendulum angle error (deg) and input (its unit) of both runs on the same axes."""
+    import numpy as np
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(9.0, 5.2))
+    a1, a2 = fig.subplots(2, 1, sharex=True)
+    for r, label, style in ((printed, "as printed", "-"), (corrected, "corrected", "-")):
+        i = r.state_names.index(r.angle)
+        ref = r.angle_ref
+        err = (r.x[:, i] - ref + math.pi) % (2 * math.pi) - math.pi
+        a1.plot(r.t, np.degrees(err), style, lw=1.0, label=f"{label}: {r.name}")
+        a2.plot(r.t, r.u, style, lw=0.8, label=label)
+    a1.set_ylabel(f"{printed.angle} - reference [deg]")
+    a1.set_title(title)
+    a1.legend(fontsize=8)
+    unit = printed.input_unit or ""
+    a2.set_ylabel(f"applied {printed.input_name} [{unit}]" if unit else f"applied {printed.input_name}")
+    a2.set_xlabel("t [s]")
+    a2.legend(fontsize=8)
+    for a in (a1, a2):
+        a.grid(alpha=0.3)
+    fig.tight_layout()
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=100)
+    return buf.getvalue()
+
+
+def replay(seed: str, runs=None) -> Replay | None:
+    """The seed's controller replayed as printed vs corrected, or None (no scenarios here)."""
+    del runs
+    pair = PAIRS.get(seed)
+    ex = _examples()
+    if pair is None or ex is None or not all((ex / p).is_file() for p in pair):
+        return None
+    (sp, printed), (sc, corrected) = _run(ex / pair[0]), _run(ex / pair[1])
+    png = overlay_png(printed, corrected, title=f"seed {seed}: as printed vs corrected (nonlinear plant)")
+    return Replay(png=png, outcome=outcome_line(seed, printed, corrected),
+                  printed_scenario=pair[0], corrected_scenario=pair[1],
+                  caption=f"{sp.description} -- corrected: {sc.description}")

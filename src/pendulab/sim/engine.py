@@ -375,6 +375,7 @@ class SimResult:
     input_unit: str = ""
     angle: str = ""
     name: str = ""
+    angle_ref: float = 0.0
 
     def plot(self, ax=None, *, title: str | None = None):
         """Angle, other states (one quantity per axis, with units), control and phase portrait;
@@ -403,9 +404,10 @@ class SimResult:
 SAT_TOL = 0.05
 #: its mean |u(k) - u(k-1)| per sample stays below this fraction of u_max (no chatter),
 CHATTER_TOL = 0.02
-#: and its base rate (cart/wheel/arm speed) averages at most this over the last eighth, or is
-#: decaying (|last eighth| < 0.8 |eighth before|), in the rate's unit (m/s or rad/s)
-DRIFT_TOL = 0.05
+#: and its base rate (cart/wheel/arm speed) does not run away: averaged over the last eighth it
+#: is below the plant's ``drift_tol``, or it changed sign, or it is decaying
+#: (|last eighth| < DRIFT_DECAY |eighth before|) -- a base that keeps its speed or speeds up runs away
+DRIFT_DECAY = 0.95
 
 
 def metrics_dict(m: np.ndarray, cfg: np.ndarray | None = None,
@@ -416,7 +418,7 @@ def metrics_dict(m: np.ndarray, cfg: np.ndarray | None = None,
     ("not settled") when the run fell, or had not stayed inside the band for at least its final
     tenth.
     ``holds`` is True only if the run did not fall or blow up, its base rate does not run away
-    (:data:`DRIFT_TOL`), and over its last quarter it neither saturates more than
+    (``plant.drift_tol``, :data:`DRIFT_DECAY`), and over its last quarter it neither saturates more than
     :data:`SAT_TOL` of the samples nor chatters (``chatter_index`` = mean |Δu| per sample /
     u_max above :data:`CHATTER_TOL`); ``verdict`` says which criterion failed.
     """
@@ -463,7 +465,8 @@ def metrics_dict(m: np.ndarray, cfg: np.ndarray | None = None,
         failed.append(f"fell at {fell:.3f} s")
     if not failed:
         name = state_names[di] if 0 <= di < len(state_names) else "the base rate"
-        if di >= 0 and nb and abs(vb) > DRIFT_TOL and abs(vb) >= 0.8 * abs(va):
+        tol = float(cfg[L.DRIFT_TOL]) if cfg is not None else 0.0
+        if di >= 0 and nb and abs(vb) > tol and va * vb > 0 and abs(vb) >= DRIFT_DECAY * abs(va):
             failed.append(f"drifts: {name} averages {vb:.3g} over the last eighth of the run "
                           f"({va:.3g} the eighth before)")
         if tail_sat > SAT_TOL:
@@ -518,6 +521,7 @@ def pack(
     cfg[L.TAIL_MID_K] = int(0.875 * nsteps)
     drift = getattr(plant, "drift_rate", None)
     cfg[L.DRIFT_IDX] = names.index(drift) if drift in names else -1
+    cfg[L.DRIFT_TOL] = float(getattr(plant, "drift_tol", 0.05))
     cfg[L.U_MAX] = actuator.u_max
     cfg[L.DZ_PLANT] = actuator.dead_zone
     cfg[L.DZ_COMP] = actuator.dead_zone_comp
@@ -721,7 +725,7 @@ def simulate(
 def _units(plant, run: RunSettings, name: str) -> dict:
     return {"state_units": tuple(plant.signal(s).unit for s in plant.state_names),
             "input_unit": plant.signal(plant.input_names[0]).unit, "angle": str(run.angle),
-            "name": name}
+            "name": name, "angle_ref": float(run.angle_ref or 0.0)}
 
 
 def simulate_reference(

@@ -131,7 +131,7 @@ class Scenario:
         from .engine import simulate
 
         return simulate(self.plant, self.controller, self.x0, run=self.run, actuator=self.actuator,
-                        sensors=self.sensors, disturbances=self.disturbances)
+                        sensors=self.sensors, disturbances=self.disturbances, name=self.name)
 
     def stepper(self) -> Stepper:
         """A :class:`~pendulab.sim.engine.Stepper` for real-time use."""
