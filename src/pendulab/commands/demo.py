@@ -6,14 +6,19 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-#: one closed-loop example scenario per preset (files under examples/)
-DEMO_SCENARIOS: dict[str, tuple[str, ...]] = {
-    "two-wheeled/drone": ("drone-lqr.toml",),
-    "reaction-wheel/bike-disc": ("reaction-wheel-swingup.toml", "reaction-wheel-swingup-001-law.toml"),
-    "two-wheeled/vertical-chassis": ("seeds/002-as-printed.toml", "vertical-chassis-fixed.toml"),
-    "crane/printer-rail": ("crane-damping.toml",),
-    "furuta/srv02-high-gear": ("furuta-lqr.toml",),
+#: closed-loop scenarios per preset (files under examples/): the seed's controller replayed as
+#: printed and the corrected design (pendulab.report.replay.PAIRS), plus extra examples
+EXTRA_SCENARIOS: dict[str, tuple[str, ...]] = {
+    "reaction-wheel/bike-disc": ("reaction-wheel-swingup.toml",),
+    "two-wheeled/vertical-chassis": ("seeds/002-pid-corrected.toml",),
 }
+
+
+def demo_scenarios(preset: str, seed_file: str) -> tuple[str, ...]:
+    """The scenarios the demo runs for a preset (as printed, corrected, extras)."""
+    from ..report.replay import PAIRS
+
+    return (*PAIRS.get(seed_file[:3], ()), *EXTRA_SCENARIOS.get(preset, ()))
 
 
 def register(sub) -> None:
@@ -82,17 +87,16 @@ def run(args: argparse.Namespace) -> int:
             from ..sim.outputs import write_outputs
             from ..sim.scenario import load_scenario
 
-            for fname in DEMO_SCENARIOS.get(name, ()):
+            for fname in demo_scenarios(name, preset.seed):
                 sc = load_scenario(ex / fname)
                 with warnings.catch_warnings():
                     warnings.simplefilter("ignore")
                     res = sc.simulate()
                 files = write_outputs(sc, res, out / "sim", force=True)
                 m = res.metrics
-                verdict = (f"FELL at {m['fell_at']:.2f} s" if m["fell_at"] is not None
-                           else f"held, final |angle| {m['final_abs_angle']:.3g} rad")
+                verdict = str(m["verdict"])
                 if m["caught_at"] is not None:
-                    verdict += f", caught at {m['caught_at']:.2f} s"
+                    verdict += f" (caught at {m['caught_at']:.2f} s)"
                 say(f"  simulated {fname}: {verdict}; IAE {m['iae']:.3g}, saturated "
                     f"{100 * m['saturation_fraction']:.0f} % -> {files.get('plot', '')}")
                 entry["simulations"].append({"scenario": fname, "metrics": m, "files": files})
