@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import control
 import numpy as np
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -57,3 +58,33 @@ def test_minimal_tf_preserves_frequency_response(seed, n):
         s = 1j * w
         want = (C @ np.linalg.solve(s * np.eye(n) - A, B) + D)[0, 0]
         np.testing.assert_allclose(_eval(tf, s), want, rtol=1e-6, atol=1e-9)
+
+
+def test_badly_scaled_realization_keeps_its_states():
+    """000's Table 8 PID on its eq. (184): coefficients from 1e-8 to 1e12.  The minimal
+    realization keeps the 4 states that do not cancel (the pole at 0 cancels the zero at
+    -2.2e-12), and stepinfo agrees with a time-rescaled simulation (t' = 1000 t)."""
+    import control
+    from scipy import signal
+
+    from pendulab.analysis._lti import minimal_siso, siso_model
+    from pendulab.analysis.stepinfo import stepinfo
+
+    num = np.polymul([72.2053, 169705.9018, 65970920.7396], [134.7, 4.214e4, 9.125e-8])
+    den = np.polymul([1, 0], [1, 604.7, -2.295e6, 4.77e7, -1.748e7])
+    G = control.tf(num, den)
+    assert minimal_siso(siso_model(G)).n == 4
+    info = stepinfo(control.feedback(G, 1), on_unstable="flag")
+    # independent: the same closed loop in milliseconds (s = 1000 s'), simulated by scipy
+    cn = np.polyadd(den, num)
+    n = len(cn) - 1
+
+    def ms(c):  # c(s) with s = 1000 s', divided by 1000^n
+        c = np.asarray(c, dtype=float)
+        return c * 1000.0 ** (np.arange(len(c) - 1, -1, -1) - n)
+
+    sn = signal.lti(ms(num), ms(cn))
+    t, y = sn.step(T=np.linspace(0, 20, 200001))
+    assert info.Peak == pytest.approx(y.max(), rel=1e-4)  # 18.3 % above the final value 1
+    assert info.Overshoot == pytest.approx(100 * (y.max() - info.SteadyStateValue), abs=0.01)
+    assert info.PeakTime == pytest.approx(t[np.argmax(y)] / 1000, rel=2e-3)

@@ -85,6 +85,16 @@ def minimal_realization(A, B, C, D):
         A minimal realization with the same transfer function.
     """
     A, B, C, D = (np.atleast_2d(np.asarray(M, dtype=float)) for M in (A, B, C, D))
+    if A.size:
+        # balance first (a diagonal similarity, exact in binary): a realization of a transfer
+        # function whose coefficients span 1e0..1e12 (000's Table 8 loop) otherwise has its
+        # unit couplings fall under the rank tolerance, and real states would be dropped
+        from scipy.linalg import matrix_balance
+
+        _, (scale, perm) = matrix_balance(A, permute=False, separate=True)
+        A = A * (1.0 / scale)[:, None] * scale[None, :]
+        B = B / scale[:, None]
+        C = C * scale[None, :]
     Z, nc = staircase(A, B)
     A1 = (Z @ A @ Z.T)[:nc, :nc]
     B1 = (Z @ B)[:nc]

@@ -326,7 +326,7 @@ def parse_column_map(items: Sequence[str]) -> dict[str, str]:
     for item in items:
         key, sep, value = item.partition("=")
         if not sep or not key.strip() or not value.strip():
-            raise ParameterError(f"--column expects NAME=COLUMN, got {item!r}")
+            raise ParameterError(f"column map {item!r}: expected NAME=COLUMN")
         out[key.strip()] = value.strip()
     return out
 

@@ -768,12 +768,12 @@ def pid_tune(
     if crossover is not None:
         raise DesignError(
             f"no stabilizing {kind} reaches a {phase_margin:g}° phase margin at "
-            f"crossover {crossover:g} rad/s; try another --crossover or omit it"
+            f"crossover {crossover:g} rad/s; try another crossover or omit it"
         )
     raise DesignError(
         f"no stabilizing {kind} controller with a {phase_margin:g}° phase margin was found for "
-        f"crossovers {lo:.3g}..{hi:.3g} rad/s; try --type PID, a smaller "
-        "--phase-margin or an explicit --crossover"
+        f"crossovers {lo:.3g}..{hi:.3g} rad/s; try kind='PID', a smaller "
+        "phase_margin or an explicit crossover"
     )
 
 

@@ -273,7 +273,7 @@ class DCMotorIdentifier:
         if "mA" in cur_col and self.current_unit != "mA":
             raise DataError(
                 f"column {cur_col!r} looks like mA but current_unit is {self.current_unit!r}; "
-                f"pass current_unit='mA' (CLI: --current-unit mA)"
+                f"pass current_unit='mA'"
             )
         rows = data.signals(("voltage", "current", "speed"), mapping)  # NaN policy on whole rows
         return self.fit(

@@ -611,7 +611,9 @@ def check_target(out_dir: str | Path, *, force: bool = False) -> Path:
     if out.exists() and not out.is_dir():
         raise PendulabError(f"{out} exists and is not a directory")
     if out.is_dir() and any(out.iterdir()) and not force:
-        raise PendulabError(f"refusing to write into non-empty directory {out} (use --force)")
+        from ..errors import OutputExistsError
+
+        raise OutputExistsError(f"refusing to write into non-empty directory {out}")
     return out / REPORT_FILE
 
 
