@@ -192,7 +192,8 @@ def test_chapters_have_equations_figures_and_firmware_section(built_report):
 
 def test_refuses_non_empty_directory_without_force(tmp_path):
     (tmp_path / "something.txt").write_text("keep me")
-    with pytest.raises(PendulabError, match=r"refusing to write into non-empty directory"):  # CLI adds --force
+    # the CLI adds "(use --force)"
+    with pytest.raises(PendulabError, match=r"refusing to write into non-empty directory"):
         build_report(tmp_path)
     assert check_target(tmp_path, force=True) == tmp_path / REPORT_FILE
     assert check_target(tmp_path / "new") == tmp_path / "new" / REPORT_FILE

@@ -28,9 +28,14 @@ def test_refusal_is_one_line_error(tmp_path, capsys):
         args.run(args)
     except PendulabError as exc:
         assert "\n" not in str(exc)
-        assert "--force" in str(exc)
+        assert "non-empty directory" in str(exc)  # the library speaks of the directory...
     else:  # pragma: no cover
         raise AssertionError("expected a refusal")
+    from pendulab.cli import main  # ... and the command line of its flag, in one line
+
+    assert main(["report", "--out", str(tmp_path)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "use --force" in err[0]
 
 
 def test_help_has_an_example():
