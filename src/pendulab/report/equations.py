@@ -95,8 +95,15 @@ def equations_of_motion(kind: str, module: str) -> EquationSet:
 
     Each Euler--Lagrange equation is shown as ``M(q) q_dd + ... = Q`` with the terms grouped by
     acceleration and each coefficient trig-simplified (display only: the dynamics are unchanged).
+
+    Raises
+    ------
+    MissingExtraError
+        sympy is not installed (``pip install 'pendulab[symbolic]'``).
     """
-    import sympy as sp
+    from ..errors import require
+
+    sp = require("sympy", what="the report's equations of motion", extra="symbolic")
 
     from ..plants._lagrange import derive
 
