@@ -85,7 +85,8 @@ def minimal_realization(A, B, C, D):
         A minimal realization with the same transfer function.
     """
     A, B, C, D = (np.atleast_2d(np.asarray(M, dtype=float)) for M in (A, B, C, D))
-    if A.size:
+    nz = np.abs(A[A != 0])
+    if nz.size and nz.max() > 1e6 * nz.min():
         # balance first (a diagonal similarity, exact in binary): a realization of a transfer
         # function whose coefficients span 1e0..1e12 (000's Table 8 loop) otherwise has its
         # unit couplings fall under the rank tolerance, and real states would be dropped
