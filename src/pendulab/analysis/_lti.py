@@ -8,11 +8,15 @@ public functions can accept ``control.StateSpace``, ``control.TransferFunction``
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
+import numpy.typing as npt
 
 from ..errors import DimensionError, ParameterError, unknown
+
+if TYPE_CHECKING:
+    import control
 
 __all__ = [
     "SisoModel",
@@ -50,14 +54,14 @@ class SisoModel:
             return np.zeros(0, dtype=complex)
         return np.linalg.eigvals(self.A)
 
-    def to_control(self):
+    def to_control(self) -> control.StateSpace:
         """The model as ``control.StateSpace``."""
         import control
 
         return control.ss(self.A, self.B, self.C, [[self.D]], self.dt)
 
 
-def to_statespace(sys: Any):
+def to_statespace(sys: Any) -> control.StateSpace:
     """Convert a TF, SS or ``(num, den)`` pair to ``control.StateSpace``.
 
     Parameters
@@ -88,7 +92,7 @@ def to_statespace(sys: Any):
     )
 
 
-def make_tf(num, den, dt: float = 0.0):
+def make_tf(num: npt.ArrayLike, den: npt.ArrayLike, dt: float = 0.0) -> control.TransferFunction:
     """Build a ``control.TransferFunction`` with validation of the coefficients."""
     import control
 
@@ -108,7 +112,7 @@ def make_tf(num, den, dt: float = 0.0):
     return control.tf(num, den, dt)
 
 
-def channel_index(sys, which: int | str | None, kind: str) -> int:
+def channel_index(sys: control.StateSpace, which: int | str | None, kind: str) -> int:
     """Resolve an input/output given by index or name to an index."""
     labels = list(sys.input_labels if kind == "input" else sys.output_labels)
     count = len(labels)

@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import cmath
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
@@ -212,7 +213,7 @@ def loop_polynomials(sys: Any) -> tuple[np.ndarray, np.ndarray]:
     return _tf_coeffs(m)
 
 
-def _crossings(f, w: np.ndarray, vals: np.ndarray) -> list[float]:
+def _crossings(f: Callable[[float], float], w: np.ndarray, vals: np.ndarray) -> list[float]:
     out = []
     s = np.sign(vals)
     for k in np.nonzero(s[:-1] * s[1:] < 0)[0]:

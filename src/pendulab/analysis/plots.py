@@ -10,11 +10,14 @@ returns the ``Figure``; :func:`save_figures` writes the four standard figures to
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 
 from ..errors import ParameterError
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 __all__ = ["plot_step", "plot_pzmap", "plot_bode", "plot_rlocus", "save_figures"]
 
@@ -31,7 +34,9 @@ def _axes(ax: Any, figsize: tuple[float, float]) -> tuple[Any, Any]:
     return fig, fig.add_subplot(1, 1, 1)
 
 
-def plot_step(sys: Any, *, t_final: float | None = None, title: str = "Step response", ax: Any = None):
+def plot_step(
+    sys: Any, *, t_final: float | None = None, title: str = "Step response", ax: Any = None
+) -> Figure:
     """Step response with the final value and, for a stable system, settling band and peak."""
     from .responses import step_response
     from .stepinfo import stepinfo
@@ -64,7 +69,7 @@ def plot_step(sys: Any, *, t_final: float | None = None, title: str = "Step resp
     return fig
 
 
-def plot_pzmap(sys: Any, *, title: str = "Pole-zero map", ax: Any = None):
+def plot_pzmap(sys: Any, *, title: str = "Pole-zero map", ax: Any = None) -> Figure:
     """Poles (×) and zeros (○) in the s- or z-plane (unit circle drawn for discrete)."""
     from ._lti import to_statespace
     from .margins import loop_polynomials, pole_table
@@ -92,7 +97,7 @@ def plot_pzmap(sys: Any, *, title: str = "Pole-zero map", ax: Any = None):
     return fig
 
 
-def plot_bode(sys: Any, *, title: str = "Bode diagram", axes: Any = None):
+def plot_bode(sys: Any, *, title: str = "Bode diagram", axes: Any = None) -> Figure:
     """Magnitude (dB) and phase (deg) with the gain and phase crossovers marked; ``axes`` is an
     optional pair (magnitude, phase) of existing Axes."""
     from .margins import bode_data
@@ -125,7 +130,7 @@ def plot_bode(sys: Any, *, title: str = "Bode diagram", axes: Any = None):
     return fig
 
 
-def plot_rlocus(sys: Any, *, title: str = "Root locus", ax: Any = None):
+def plot_rlocus(sys: Any, *, title: str = "Root locus", ax: Any = None) -> Figure:
     """Root-locus branches with open-loop poles (×) and zeros (○)."""
     from .margins import root_locus_data
 

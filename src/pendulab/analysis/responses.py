@@ -19,13 +19,16 @@ step response at arbitrary times (used for interpolation-free crossings in
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 import scipy.linalg
 
 from ..errors import DimensionError, ParameterError
 from ._lti import SisoModel, minimal_siso, siso_model
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 __all__ = [
     "Response",
@@ -65,7 +68,7 @@ class Response:
     kind: str
     dt: float = 0.0
 
-    def to_pandas(self):
+    def to_pandas(self) -> pd.DataFrame:
         """The response as a ``pandas.DataFrame`` indexed by time (needs pandas)."""
         try:
             import pandas as pd
@@ -136,7 +139,7 @@ def _propagate(M: np.ndarray, z0: np.ndarray, t: np.ndarray, continuous: bool) -
     return z
 
 
-def _model(sys, input, output) -> SisoModel:
+def _model(sys: Any, input: int | str | None, output: int | str | None) -> SisoModel:
     if isinstance(sys, SisoModel):
         return sys
     return siso_model(sys, input=input, output=output)

@@ -92,10 +92,10 @@ def _check_options(settling_threshold: float, rise_limits: tuple[float, float]) 
         )
 
 
-def _unstable(settling_threshold, rise_limits) -> StepInfo:
+def _unstable(settling_threshold: float, rise_limits: tuple[float, float]) -> StepInfo:
     return StepInfo(
         None, None, None, None, None, None, None, None, None, None,
-        stable=False, settling_threshold=settling_threshold, rise_limits=tuple(rise_limits),
+        stable=False, settling_threshold=settling_threshold, rise_limits=(rise_limits[0], rise_limits[1]),
     )
 
 

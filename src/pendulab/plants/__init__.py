@@ -5,10 +5,12 @@ Use :func:`pendulab.plants.registry.get_plant` to build a plant by kind and pres
 
 from __future__ import annotations
 
+from typing import Any
+
 __all__ = ["get_plant", "plant_kinds"]
 
 
-def __getattr__(name: str):
+def __getattr__(name: str) -> Any:
     if name in __all__:
         from . import registry
 

@@ -35,11 +35,11 @@ def all_models() -> list[DerivedModel]:
 
 
 class _Printer(PythonCodePrinter):
-    def _print_csign(self, e):  # Coulomb sign with regularization speed
+    def _print_csign(self, e: sp.Expr) -> str:  # Coulomb sign with regularization speed
         v, vc = (self._print(a) for a in e.args)
         return f"max(-1.0, min(1.0, ({v}) / ({vc})))"
 
-    def _print_sign(self, e):  # sign(0) = 0, numba-friendly
+    def _print_sign(self, e: sp.Expr) -> str:  # sign(0) = 0, numba-friendly
         a = self._print(e.args[0])
         return f"(0.0 if {a} == 0.0 else math.copysign(1.0, {a}))"
 

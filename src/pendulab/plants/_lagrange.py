@@ -12,7 +12,9 @@ This module imports sympy and is only used at generation time and for reports (L
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
+from typing import Any
 
 import sympy as sp
 
@@ -30,16 +32,16 @@ class csign(sp.Function):  # noqa: N801 - reads like sign() in the equations
 
     nargs = 2
 
-    def fdiff(self, argindex=1):
+    def fdiff(self, argindex: int = 1) -> sp.Expr:
         return sp.S.Zero
 
-    def _eval_evalf(self, prec):
+    def _eval_evalf(self, prec: int) -> sp.Float | None:
         v, vc = (a.evalf(prec) for a in self.args)
         if v.is_Number and vc.is_Number:
             return sp.Float(max(-1.0, min(1.0, float(v) / float(vc))), prec)
         return None
 
-    def _latex(self, printer):
+    def _latex(self, printer: Any) -> str:
         return r"\operatorname{sgn}\left(" + printer._print(self.args[0]) + r"\right)"
 
 
@@ -101,7 +103,9 @@ class DerivedModel:
     eom: list[sp.Eq] = field(default_factory=list)  # M(q) q_dd + ... = Q, for LaTeX
 
 
-def _time_derivative(expr: sp.Expr, q, qd, qdd) -> sp.Expr:
+def _time_derivative(
+    expr: sp.Expr, q: Sequence[sp.Symbol], qd: Sequence[sp.Symbol], qdd: Sequence[sp.Symbol]
+) -> sp.Expr:
     """d/dt of an expression of (q, q_dot) along a trajectory."""
     return sum((sp.diff(expr, a) * b for a, b in zip(q, qd, strict=True)), sp.S.Zero) + sum(
         (sp.diff(expr, a) * b for a, b in zip(qd, qdd, strict=True)), sp.S.Zero

@@ -26,9 +26,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 from .base import Equilibrium, Form, Plant, Signal
 from .params import Params, param
+
+if TYPE_CHECKING:
+    from ._lagrange import LagrangianModel
 
 __all__ = ["CartPoleParams", "CartPole", "lagrangian_models", "cart_pendulum_model"]
 
@@ -51,7 +55,7 @@ class CartPoleParams(Params):
     rw: float = param(0.05, unit="m", doc="pulley or wheel radius (input V)", gt=0)
 
 
-def cart_pendulum_model(name: str, *, input: str, prefix_doc: str = ""):
+def cart_pendulum_model(name: str, *, input: str, prefix_doc: str = "") -> LagrangianModel:
     """The cart–pendulum Lagrangian with force or motor input (used by several plants)."""
     import sympy as sp
 
@@ -89,7 +93,7 @@ def cart_pendulum_model(name: str, *, input: str, prefix_doc: str = ""):
     )
 
 
-def lagrangian_models():
+def lagrangian_models() -> list[LagrangianModel]:
     """The cart-pole forms (generation time)."""
     return [
         cart_pendulum_model("cartpole_force", input="F"),

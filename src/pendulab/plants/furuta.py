@@ -28,9 +28,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 from .base import Equilibrium, Form, Plant, Signal
 from .params import Params, param
+
+if TYPE_CHECKING:
+    from ._lagrange import LagrangianModel
 
 __all__ = ["FurutaParams", "Furuta", "lagrangian_models"]
 
@@ -66,7 +70,7 @@ class FurutaParams(Params):
         return v
 
 
-def lagrangian_models():
+def lagrangian_models() -> list[LagrangianModel]:
     """The Furuta forms (generation time)."""
     import sympy as sp
 

@@ -32,9 +32,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 from .base import Equilibrium, Form, Plant, Signal
 from .params import Params, param
+
+if TYPE_CHECKING:
+    from ._lagrange import LagrangianModel
 
 __all__ = ["ReactionWheelParams", "ReactionWheel", "lagrangian_models"]
 
@@ -96,7 +100,7 @@ class ReactionWheelParams(Params):
         return v
 
 
-def lagrangian_models():
+def lagrangian_models() -> list[LagrangianModel]:
     """The reaction-wheel form (generation time)."""
     import sympy as sp
 

@@ -34,9 +34,13 @@ Measured outputs: ``theta``, ``theta_dot`` (IMU) and ``phi`` (encoder).  Equilib
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 from .base import Equilibrium, Form, Plant, Signal
 from .params import Params, param
+
+if TYPE_CHECKING:
+    from ._lagrange import LagrangianModel
 
 __all__ = ["TwoWheeledParams", "TwoWheeled", "lagrangian_models"]
 
@@ -80,7 +84,7 @@ class TwoWheeledParams(Params):
         return v
 
 
-def lagrangian_models():
+def lagrangian_models() -> list[LagrangianModel]:
     """The two-wheeled forms (generation time)."""
     import sympy as sp
 
