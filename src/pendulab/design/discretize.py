@@ -20,11 +20,14 @@ period :math:`T' = 2\\tan(\\omega_0T/2)/\\omega_0`.
 from __future__ import annotations
 
 import math
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 
 from ..errors import ParameterError, unknown
+
+if TYPE_CHECKING:
+    import control
 
 __all__ = ["DiscretizationMethod", "discretize", "METHODS"]
 
@@ -38,7 +41,7 @@ def discretize(
     dt: float,
     method: DiscretizationMethod = "zoh",
     prewarp: float | None = None,
-):
+) -> control.StateSpace | control.TransferFunction:
     """Discretize a continuous LTI system.
 
     Parameters

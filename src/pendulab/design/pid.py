@@ -40,7 +40,7 @@ from __future__ import annotations
 import cmath
 import math
 from dataclasses import dataclass, field, replace
-from typing import Any, Literal, cast
+from typing import TYPE_CHECKING, Any, Literal, cast
 
 import numpy as np
 
@@ -49,6 +49,11 @@ from ..analysis.margins import Margins, loop_polynomials, stability_margins
 from ..analysis.specs import spec_from_overshoot_settling
 from ..analysis.stepinfo import StepInfo, stepinfo
 from ..errors import DesignError, ParameterError
+
+if TYPE_CHECKING:
+    import control
+
+    from ..controllers import PID
 
 __all__ = [
     "PIDGains",
@@ -120,7 +125,7 @@ class PIDGains:
         """Evaluate :math:`C(s)`."""
         return self.Kp + self.Ki / s + self.Kd * s / (self.Tf * s + 1.0)
 
-    def transfer_function(self):
+    def transfer_function(self) -> control.TransferFunction:
         """:math:`C(s)` as ``control.TransferFunction`` (improper when ``Tf = 0, Kd != 0``)."""
         import control
 
@@ -172,7 +177,7 @@ class PIDDesign:
     output: str | int | None = None
 
     def controller(self, dt: float, *, output: str | int | None = None, setpoint: float = 0.0,
-                   umin: float = -math.inf, umax: float = math.inf, wrap: bool = False):
+                   umin: float = -math.inf, umax: float = math.inf, wrap: bool = False) -> PID:
         """The runtime PID (:class:`pendulab.controllers.PID`) with these gains, on the error
         ``setpoint - y[output]`` (the unity-feedback loop the design assumed).
 
@@ -220,14 +225,14 @@ def closed_loop_poles(gains: PIDGains, plant: Any) -> np.ndarray:
     return np.roots(char)
 
 
-def _closed_loop_tf(gains: PIDGains, ng: np.ndarray, dg: np.ndarray):
+def _closed_loop_tf(gains: PIDGains, ng: np.ndarray, dg: np.ndarray) -> control.TransferFunction:
     nc, dc = gains.polynomials()
     num = np.convolve(nc, ng)
     den = _padd(np.convolve(dc, dg), num)
     return make_tf(num, den)
 
 
-def _loop_tf(gains: PIDGains, ng, dg):
+def _loop_tf(gains: PIDGains, ng: np.ndarray, dg: np.ndarray) -> control.TransferFunction:
     nc, dc = gains.polynomials()
     return make_tf(np.convolve(nc, ng), np.convolve(dc, dg))
 
@@ -431,7 +436,7 @@ def _gains_of(kind: str, Kp: float, x: float, wc: float, alpha: float, N: float)
 
 
 def _tune_at(
-    ng, dg, wc: float, pm: float, kind: str, alpha: float, N: float
+    ng: np.ndarray, dg: np.ndarray, wc: float, pm: float, kind: str, alpha: float, N: float
 ) -> PIDGains | None:
     """The controller of the family with ``|CG(jωc)| = 1`` and ``∠CG(jωc) = −180° + pm``.
 
@@ -465,7 +470,9 @@ def _tune_at(
     return None
 
 
-def _family(ng, dg, wcs: np.ndarray, pm: float, kind: str, alpha: float, N: float) -> np.ndarray:
+def _family(
+    ng: np.ndarray, dg: np.ndarray, wcs: np.ndarray, pm: float, kind: str, alpha: float, N: float
+) -> np.ndarray:
     """:func:`_tune_at` for every crossover in *wcs* at once, on a phase table.
 
     Returns an array ``(len(wcs), 4)`` of ``Kp, Ki, Kd, Tf`` (NaN rows where the family has no
@@ -588,7 +595,9 @@ def _conv_rows(C: np.ndarray, b: np.ndarray) -> np.ndarray:
     return out
 
 
-def _rank(ng, dg, rows: np.ndarray, pm: float, band: float) -> list[tuple[float, float, int]]:
+def _rank(
+    ng: np.ndarray, dg: np.ndarray, rows: np.ndarray, pm: float, band: float
+) -> list[tuple[float, float, int]]:
     """``(reference settling, disturbance settling, row)`` of every usable design in *rows*.
 
     Usable: finite gains, a stable closed loop and one gain crossover whose phase margin is

@@ -24,11 +24,16 @@ from __future__ import annotations
 import cmath
 import math
 from dataclasses import dataclass
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 
 from ..errors import DesignError, DimensionError, ParameterError, unknown
+
+if TYPE_CHECKING:
+    import control
+
+    from ..controllers import RST
 
 __all__ = [
     "RSTDesign",
@@ -192,7 +197,7 @@ class RSTDesign:
     stable: bool
     dt: float | None = None
 
-    def closed_loop_tf(self):
+    def closed_loop_tf(self) -> control.TransferFunction:
         """Reference → output :math:`BT/(AS+BR)` as a discrete ``control.TransferFunction``."""
         import control
 
@@ -208,7 +213,7 @@ class RSTDesign:
         return {"R": self.R.tolist(), "S": self.S.tolist(), "T": self.T}
 
     def controller(self, dt: float | None = None, *, output: str | int, setpoint: float = 0.0,
-                   wrap: bool = False):
+                   wrap: bool = False) -> RST:
         """The runtime RST controller (:class:`pendulab.controllers.RST`): ``S u = T r - R y`` on
         ``y = y[output]``, at the design's sample time (``dt`` must agree with it when given)."""
         from ..controllers import RST

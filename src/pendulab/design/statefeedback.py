@@ -20,12 +20,15 @@ Conventions: control law :math:`u = -Kx` (plus :math:`\\bar N r`), observer
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import scipy.linalg
 
 from ..errors import DesignError, DimensionError, ParameterError
+
+if TYPE_CHECKING:
+    from ..controllers import StateFeedback
 
 __all__ = [
     "StateFeedbackDesign",
@@ -77,7 +80,8 @@ class StateFeedbackDesign:
     role: str = "controller"
 
     def controller(self, dt: float | None = None, *, x_ref: Any = None, wrap: str | int | None = None,
-                   Ki: float = 0.0, int_state: str | int | None = None, int_ref: float = 0.0):
+                   Ki: float = 0.0, int_state: str | int | None = None,
+                   int_ref: float = 0.0) -> StateFeedback:
         """The runtime controller ``u = -K (x - x_ref)`` (:class:`pendulab.controllers.StateFeedback`).
 
         Parameters
@@ -173,7 +177,7 @@ def _uncontrollable_modes(A: np.ndarray, B: np.ndarray, tol: float = 1e-9) -> li
     return out
 
 
-def _require_controllable(A, B, what: str = "(A, B)") -> None:
+def _require_controllable(A: np.ndarray, B: np.ndarray, what: str = "(A, B)") -> None:
     bad = _uncontrollable_modes(A, B)
     if bad:
         modes = ", ".join(f"{p:.6g}" for p in bad)
@@ -288,7 +292,7 @@ def _qr(Q: Any, R: Any, n: int, m: int) -> tuple[np.ndarray, np.ndarray]:
     return Q, R
 
 
-def _stabilizable_check(A, B, discrete: bool) -> None:
+def _stabilizable_check(A: np.ndarray, B: np.ndarray, discrete: bool) -> None:
     bad = [
         lam for lam in _uncontrollable_modes(A, B)
         if (abs(lam) >= 1 - 1e-9 if discrete else lam.real >= -1e-9)

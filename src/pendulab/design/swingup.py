@@ -18,11 +18,14 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 
 from ..errors import DesignError, ParameterError, unknown
+
+if TYPE_CHECKING:
+    from ..controllers import SwingUpSupervisor
 
 __all__ = ["SwingUpDesign", "swingup"]
 
@@ -49,7 +52,7 @@ class SwingUpDesign:
     x_ref: tuple[float, ...] | None
     dt: float | None
 
-    def controller(self, dt: float | None = None):
+    def controller(self, dt: float | None = None) -> SwingUpSupervisor:
         """The runtime :class:`pendulab.controllers.SwingUpSupervisor` at control period ``dt``
         (default: the stabilizer's design period)."""
         from ..controllers import StateFeedback, SwingUpSupervisor
