@@ -21,6 +21,7 @@ from dataclasses import dataclass, field
 from typing import Any, Literal
 
 import numpy as np
+import numpy.typing as npt
 
 from .. import layout as L
 from ..errors import DimensionError, ParameterError, unknown
@@ -38,7 +39,7 @@ def _index(names: Sequence[str], name: str | int) -> int:
     return list(names).index(name)
 
 
-def _finite(label: str, arr) -> np.ndarray:
+def _finite(label: str, arr: npt.ArrayLike) -> np.ndarray:
     a = np.asarray(arr, dtype=float)
     if not np.all(np.isfinite(a)):
         raise ParameterError(f"{label} must be finite, got {a.tolist()}")
@@ -151,10 +152,10 @@ class StateFeedback(Controller):
         b[L.SF_K + n:L.SF_K + 2 * n] = xr
         return b
 
-    def pack(self, state_names):
+    def pack(self, state_names: Sequence[str]) -> tuple[np.ndarray, np.ndarray]:
         return self.block(state_names), np.zeros(1)
 
-    def tunables(self, state_names):
+    def tunables(self, state_names: Sequence[str]) -> dict[str, float]:
         n = len(state_names)
         xr = [0.0] * n if self.x_ref is None else list(self.x_ref)
         if len(self.K) != n or len(xr) != n:
@@ -162,7 +163,7 @@ class StateFeedback(Controller):
         return {**{f"K{i}": float(self.K[i]) for i in range(n)},
                 **{f"x_ref{i}": float(xr[i]) for i in range(n)}}
 
-    def with_tunables(self, values, state_names):
+    def with_tunables(self, values: Mapping[str, float], state_names: Sequence[str]) -> StateFeedback:
         super().with_tunables(values, state_names)  # checks the names
         g = {**self.tunables(state_names), **{k: float(v) for k, v in values.items()}}
         n = len(state_names)
@@ -257,7 +258,7 @@ class PID(Controller):
         if (self.e_dead > 0) != (self.u_dead > 0):
             raise ParameterError("e_dead and u_dead go together (004's dead zone needs both > 0)")
 
-    def pack(self, state_names):
+    def pack(self, state_names: Sequence[str]) -> tuple[np.ndarray, np.ndarray]:
         idx = _index(state_names, self.output)
         lo = -1e300 if self.umin == -math.inf else self.umin
         hi = 1e300 if self.umax == math.inf else self.umax
@@ -273,13 +274,14 @@ class PID(Controller):
         par[L.PID_ANTIWINDUP] = float(self.anti_windup)
         return par, np.zeros(L.PIDS_SIZE)
 
-    def tunables(self, state_names):
+    def tunables(self, state_names: Sequence[str]) -> dict[str, float]:
         return {"Kp": float(self.Kp), "Ki": float(self.Ki), "Kd": float(self.Kd),
                 "setpoint": float(self.setpoint)}
 
-    def with_tunables(self, values, state_names):
+    def with_tunables(self, values: Mapping[str, float], state_names: Sequence[str]) -> PID:
         super().with_tunables(values, state_names)
-        return dataclasses.replace(self, **{k: float(v) for k, v in values.items()})
+        gains: dict[str, Any] = {k: float(v) for k, v in values.items()}  # float fields, names checked
+        return dataclasses.replace(self, **gains)
 
 
 @dataclass
@@ -308,7 +310,7 @@ class RST(Controller):
             raise ParameterError("S[0] must be non-zero (u(k) must be computable)")
         self.dt = _check_dt(self.dt)
 
-    def pack(self, state_names):
+    def pack(self, state_names: Sequence[str]) -> tuple[np.ndarray, np.ndarray]:
         idx = _index(state_names, self.output)
         nr, ns, nt = len(self.R), len(self.S), len(self.T)
         par = np.zeros(L.RST_COEF + nr + ns + nt)
@@ -317,12 +319,13 @@ class RST(Controller):
         par[L.RST_COEF:] = [*self.R, *self.S, *self.T]
         return par, np.zeros(nr + ns + nt)
 
-    def tunables(self, state_names):
+    def tunables(self, state_names: Sequence[str]) -> dict[str, float]:
         return {"setpoint": float(self.setpoint)}
 
-    def with_tunables(self, values, state_names):
+    def with_tunables(self, values: Mapping[str, float], state_names: Sequence[str]) -> RST:
         super().with_tunables(values, state_names)
-        return dataclasses.replace(self, **{k: float(v) for k, v in values.items()})
+        gains: dict[str, Any] = {k: float(v) for k, v in values.items()}  # float fields, names checked
+        return dataclasses.replace(self, **gains)
 
 
 @dataclass
@@ -343,7 +346,7 @@ class LTIController(Controller):
     def __post_init__(self) -> None:
         self.dt = _check_dt(self.dt)
 
-    def pack(self, state_names):
+    def pack(self, state_names: Sequence[str]) -> tuple[np.ndarray, np.ndarray]:
         n = len(state_names)
         Ac = np.atleast_2d(_finite("Ac", self.Ac))
         nc = Ac.shape[0]
@@ -404,7 +407,7 @@ class SwingUpSupervisor(Controller):
             )
         self.dt = self.stabilizer.dt
 
-    def pack(self, state_names):
+    def pack(self, state_names: Sequence[str]) -> tuple[np.ndarray, np.ndarray]:
         ti = _index(state_names, self.theta)
         tdi = _index(state_names, self.theta_dot)
         head = np.zeros(L.SUP_SF)
@@ -420,10 +423,10 @@ class SwingUpSupervisor(Controller):
         par = np.concatenate([head, sf.block(state_names)]).astype(float)
         return par, np.zeros(L.SUPS_SF + 1)
 
-    def tunables(self, state_names):
+    def tunables(self, state_names: Sequence[str]) -> dict[str, float]:
         return {"swing_gain": float(self.k), **self.stabilizer.tunables(state_names)}
 
-    def with_tunables(self, values, state_names):
+    def with_tunables(self, values: Mapping[str, float], state_names: Sequence[str]) -> SwingUpSupervisor:
         super().with_tunables(values, state_names)
         sf_vals = {k: v for k, v in values.items() if k != "swing_gain"}
         sf = self.stabilizer.with_tunables(sf_vals, state_names) if sf_vals else self.stabilizer

@@ -90,7 +90,9 @@ __all__ = ["state_feedback_step", "pid_step", "rst_step", "lti_step", "superviso
 
 
 @kernel(inline=True)
-def state_feedback_step(cpar, off, cst, soff, y, Ts):
+def state_feedback_step(
+    cpar: np.ndarray, off: int, cst: np.ndarray, soff: int, y: np.ndarray, Ts: float
+) -> float:
     """``u = -K (y - x_ref) - Ki z``, ``z(k) = z(k-1) + (y[int_idx] - int_ref) Ts``.
 
     The block starts at ``cpar[off]`` and its memory at ``cst[soff]``.
@@ -112,7 +114,7 @@ def state_feedback_step(cpar, off, cst, soff, y, Ts):
 
 
 @kernel(inline=True)
-def pid_step(cpar, cst, y, Ts):
+def pid_step(cpar: np.ndarray, cst: np.ndarray, y: np.ndarray, Ts: float) -> float:
     """Parallel PID ``Kp e + Ki/s e + Kd s/(Tf s + 1) e`` on ``e = setpoint - y[idx]``:
     forward Euler for I, backward Euler for the filtered D, clamping anti-windup.
 
@@ -168,7 +170,7 @@ def pid_step(cpar, cst, y, Ts):
 
 
 @kernel(inline=True)
-def rst_step(cpar, cst, y):
+def rst_step(cpar: np.ndarray, cst: np.ndarray, y: np.ndarray) -> float:
     """``S(q^-1) u = T(q^-1) r - R(q^-1) y`` on one measured state (Landau's notation)."""
     nr, ns, nt = int(cpar[RST_NR]), int(cpar[RST_NS]), int(cpar[RST_NT])
     idx = int(cpar[RST_IDX])
@@ -201,7 +203,7 @@ def rst_step(cpar, cst, y):
 
 
 @kernel(inline=True)
-def lti_step(cpar, cst, y):
+def lti_step(cpar: np.ndarray, cst: np.ndarray, y: np.ndarray) -> float:
     """``xc(k+1) = Ac xc + Bc e``, ``u = Cc xc + Dc e``, ``e = y - x_ref``."""
     nc, n, wi = int(cpar[LTI_NC]), int(cpar[LTI_N]), int(cpar[LTI_WRAP])
     oa = LTI_AC
@@ -233,7 +235,7 @@ def lti_step(cpar, cst, y):
 
 
 @kernel(inline=True)
-def supervisor_step(cpar, cst, y, Ts):
+def supervisor_step(cpar: np.ndarray, cst: np.ndarray, y: np.ndarray, Ts: float) -> tuple[float, int]:
     """Swing-up outside the angle window, the stabilizer inside, with hysteresis (001 eq. 26).
     Returns ``(u, mode)``."""
     ti, tdi = int(cpar[SUP_THETA]), int(cpar[SUP_THETADOT])
@@ -266,7 +268,9 @@ def supervisor_step(cpar, cst, y, Ts):
 
 
 @kernel(inline=True)
-def controller_step(kind, cpar, cst, y, Ts):
+def controller_step(
+    kind: int, cpar: np.ndarray, cst: np.ndarray, y: np.ndarray, Ts: float
+) -> tuple[float, int]:
     """One sample of any controller kind: returns ``(u, mode)``; ``cst`` is updated in place."""
     if kind == C_STATE_FEEDBACK:
         return state_feedback_step(cpar, 0, cst, 0, y, Ts), MODE_STABILIZE
