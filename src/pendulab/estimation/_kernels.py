@@ -15,9 +15,13 @@ the base's positive direction of motion.
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 from .._jit import kernel
 from ..layout import CF_STARTED, CF_X, FD_COUNT, FD_PREV, FD_STARTED, FD_V, LP_STARTED, LP_Y
+
+if TYPE_CHECKING:
+    import numpy as np
 
 __all__ = [
     "complementary_step",
@@ -32,7 +36,7 @@ __all__ = [
 
 
 @kernel(inline=True)
-def complementary_step(st, theta_acc, increment, alpha):
+def complementary_step(st: np.ndarray, theta_acc: float, increment: float, alpha: float) -> float:
     """Complementary filter (003 eq. 5.2; 002 eqs. 54-55 with the gyro increment ``ω Δt``):
 
     ``θf(k) = α (θf(k−1) + ω(k) Δt) + (1 − α) θa(k)``, ``α = T/(T + Δt)``;
@@ -48,7 +52,7 @@ def complementary_step(st, theta_acc, increment, alpha):
 
 
 @kernel(inline=True)
-def lowpass_step(st, v, a):
+def lowpass_step(st: np.ndarray, v: float, a: float) -> float:
     """First-order low-pass / exponential smoothing ``y(k) = a y(k−1) + (1 − a) v(k)``
     (004's velocity smoothing, a = 0.85); the first sample starts at ``y(0) = v(0)``."""
     if st[LP_STARTED] == 0.0:
@@ -60,7 +64,7 @@ def lowpass_step(st, v, a):
 
 
 @kernel(inline=True)
-def fd_velocity_step(st, position, h, a, every):
+def fd_velocity_step(st: np.ndarray, position: float, h: float, a: float, every: float) -> float:
     """Velocity by finite difference every ``every`` samples over ``h`` seconds, then the
     first-order filter of 001 eq. (20): ``v = a v + (1 − a) (x(k) − x(k−every))/h``,
     ``a = T/(T + h)``.  The first sample only records the position (velocity 0)."""
@@ -80,7 +84,9 @@ def fd_velocity_step(st, position, h, a, every):
 
 
 @kernel(inline=True)
-def imu_specific_force(theta, theta_dot, theta_ddot, base_acc, d, g):
+def imu_specific_force(
+    theta: float, theta_dot: float, theta_ddot: float, base_acc: float, d: float, g: float
+) -> tuple[float, float]:
     """What a 2-axis accelerometer on a pendulum body reads: the specific force ``a − g``.
 
     The sensor sits ``d`` metres from the pivot along the body; the pivot accelerates
@@ -100,28 +106,32 @@ def imu_specific_force(theta, theta_dot, theta_ddot, base_acc, d, g):
 
 
 @kernel(inline=True)
-def accel_angle(f_forward, f_up):
+def accel_angle(f_forward: float, f_up: float) -> float:
     """Body angle from the accelerometer's specific force: ``atan2(−f_forward, f_up)``
     (exact at rest; fooled by the body's own acceleration)."""
     return math.atan2(-f_forward, f_up)
 
 
 @kernel()
-def complementary_run(st, theta_acc, increment, alpha, out):
+def complementary_run(
+    st: np.ndarray, theta_acc: np.ndarray, increment: np.ndarray, alpha: float, out: np.ndarray
+) -> None:
     """:func:`complementary_step` over arrays (offline filtering), continuing ``st``."""
     for k in range(theta_acc.size):
         out[k] = complementary_step(st, theta_acc[k], increment[k], alpha)
 
 
 @kernel()
-def lowpass_run(st, v, a, out):
+def lowpass_run(st: np.ndarray, v: np.ndarray, a: float, out: np.ndarray) -> None:
     """:func:`lowpass_step` over an array, continuing ``st``."""
     for k in range(v.size):
         out[k] = lowpass_step(st, v[k], a)
 
 
 @kernel()
-def fd_velocity_run(st, position, h, a, every, out):
+def fd_velocity_run(
+    st: np.ndarray, position: np.ndarray, h: float, a: float, every: float, out: np.ndarray
+) -> None:
     """:func:`fd_velocity_step` over an array, continuing ``st``."""
     for k in range(position.size):
         out[k] = fd_velocity_step(st, position[k], h, a, every)

@@ -24,6 +24,7 @@ from __future__ import annotations
 from typing import Literal
 
 import numpy as np
+import numpy.typing as npt
 
 from .. import layout as L
 from .._arrays import as_1d
@@ -91,7 +92,7 @@ class ComplementaryFilter:
         """Current estimate θf, rad (None before the first sample)."""
         return float(self._st[L.CF_X]) if self._st[L.CF_STARTED] else None
 
-    def _increment(self, gyro):
+    def _increment(self, gyro: float | np.ndarray) -> float | np.ndarray:
         return gyro * self.dt if self.gyro_input == "rate" else gyro
 
     def update(self, theta_a: float, gyro: float) -> float:
@@ -102,7 +103,7 @@ class ComplementaryFilter:
         return float(complementary_step(self._st, float(theta_a), float(self._increment(gyro)),
                                         self.alpha))
 
-    def filter(self, theta_a, gyro) -> np.ndarray:
+    def filter(self, theta_a: npt.ArrayLike, gyro: npt.ArrayLike) -> np.ndarray:
         """Offline over arrays (the same step, compiled); continues from and updates the current
         state, so chunks and single samples give the same numbers."""
         from ._kernels import complementary_run
@@ -115,7 +116,9 @@ class ComplementaryFilter:
                           self.alpha, out)
         return out
 
-    def frequency_response(self, omega, *, discrete: bool = True) -> tuple[np.ndarray, np.ndarray]:
+    def frequency_response(
+        self, omega: npt.ArrayLike, *, discrete: bool = True
+    ) -> tuple[np.ndarray, np.ndarray]:
         """Low-pass (accelerometer path) and high-pass (gyro-angle path) responses at *omega* rad/s.
 
         Discrete: ``LPF(z) = (1−α)/(1 − α z⁻¹)``, ``HPF(z) = α (1 − z⁻¹)/(1 − α z⁻¹)`` acting on

@@ -7,8 +7,10 @@ the signs of your mounting (002's firmware uses ``atan2(−ax, az)``).
 from __future__ import annotations
 
 import warnings
+from typing import overload
 
 import numpy as np
+import numpy.typing as npt
 
 from .._arrays import as_1d
 from ..errors import DataError, DataWarning
@@ -17,7 +19,11 @@ from ._common import check_dt
 __all__ = ["inclination_two_axis", "inclination_three_axis", "GyroIntegrator", "BiasCalibrator"]
 
 
-def inclination_two_axis(a_num, a_den):
+@overload
+def inclination_two_axis(a_num: float, a_den: float) -> float: ...
+@overload
+def inclination_two_axis(a_num: npt.ArrayLike, a_den: npt.ArrayLike) -> np.ndarray: ...
+def inclination_two_axis(a_num: npt.ArrayLike, a_den: npt.ArrayLike) -> float | np.ndarray:
     """Inclination ``atan2(a_num, a_den)`` from two accelerometer axes, rad (003 eq. 4.1).
 
     Parameters
@@ -30,7 +36,13 @@ def inclination_two_axis(a_num, a_den):
     return np.arctan2(a_num, a_den)
 
 
-def inclination_three_axis(ax, ay, az):
+@overload
+def inclination_three_axis(ax: float, ay: float, az: float) -> float: ...
+@overload
+def inclination_three_axis(ax: npt.ArrayLike, ay: npt.ArrayLike, az: npt.ArrayLike) -> np.ndarray: ...
+def inclination_three_axis(
+    ax: npt.ArrayLike, ay: npt.ArrayLike, az: npt.ArrayLike
+) -> float | np.ndarray:
     """Pitch from three axes, ``atan(Ay / sqrt(Ax² + Az²))``, rad (003 eq. 4.2).
 
     Insensitive to rotation about the tilt axis (``Ax`` and ``Az`` enter through their
@@ -71,7 +83,7 @@ class GyroIntegrator:
         self.x = self.x + (float(omega) - self.bias) * self.dt
         return self.x
 
-    def filter(self, omega) -> np.ndarray:
+    def filter(self, omega: npt.ArrayLike) -> np.ndarray:
         """Offline: the angle after each sample of *omega* (continues from the current state)."""
         w = as_1d(omega, "omega")
         out = self.x + np.cumsum((w - self.bias) * self.dt)
@@ -107,7 +119,7 @@ class BiasCalibrator:
     def __repr__(self) -> str:
         return f"BiasCalibrator(n={self.n!r}, rest_tolerance={self.rest_tolerance!r})"
 
-    def fit(self, samples) -> BiasCalibrator:
+    def fit(self, samples: npt.ArrayLike) -> BiasCalibrator:
         """Average the first ``n`` samples (rows) of *samples*."""
         if not isinstance(self.n, int) or self.n < 1:
             raise DataError(f"n must be a positive integer, got {self.n!r}")
@@ -126,10 +138,10 @@ class BiasCalibrator:
                 f"was the sensor at rest?", DataWarning, stacklevel=2)
         return self
 
-    def transform(self, samples):
+    def transform(self, samples: npt.ArrayLike) -> np.ndarray | float:
         """Remove the bias: ``D − D_bias`` (eq. 4.8)."""
         return np.asarray(samples, dtype=float) - self.bias_
 
-    def fit_transform(self, samples):
+    def fit_transform(self, samples: npt.ArrayLike) -> np.ndarray | float:
         """:meth:`fit` then :meth:`transform` on the same samples."""
         return self.fit(samples).transform(samples)

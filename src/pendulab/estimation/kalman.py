@@ -24,9 +24,11 @@ says how many operations an update takes and how long it takes here.
 from __future__ import annotations
 
 import time
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
+import numpy.typing as npt
 
 from .._arrays import as_1d
 from ..errors import DimensionError, ParameterError
@@ -42,7 +44,7 @@ __all__ = [
 ]
 
 
-def _mat(name: str, a, shape: tuple[int, int]) -> np.ndarray:
+def _mat(name: str, a: npt.ArrayLike, shape: tuple[int, int]) -> np.ndarray:
     m = np.atleast_2d(np.asarray(a, dtype=float))
     if m.shape != shape:
         raise DimensionError(f"{name} must be {shape[0]}x{shape[1]}, got {m.shape[0]}x{m.shape[1]}")
@@ -118,7 +120,10 @@ class KalmanFilter:
         Last innovation and its covariance.
     """
 
-    def __init__(self, *, F, H, Q, R, B=None, x0=None, P0=None) -> None:
+    def __init__(
+        self, *, F: npt.ArrayLike, H: npt.ArrayLike, Q: npt.ArrayLike, R: npt.ArrayLike,
+        B: npt.ArrayLike | None = None, x0: npt.ArrayLike | None = None, P0: npt.ArrayLike | None = None,
+    ) -> None:
         Fm = np.atleast_2d(np.asarray(F, dtype=float))
         n = Fm.shape[0]
         self.F = _mat("F", Fm, (n, n))
@@ -147,7 +152,7 @@ class KalmanFilter:
         self.y = np.zeros(self.m)
         self.S = self.R.copy()
 
-    def predict(self, u=None) -> np.ndarray:
+    def predict(self, u: npt.ArrayLike | None = None) -> np.ndarray:
         """Time update with input *u* (ignored when there is no ``B``); returns ``x⁻``."""
         # x⁻ = F x + B u
         x = self.F @ self.x
@@ -159,7 +164,7 @@ class KalmanFilter:
         self.x_prior, self.P_prior = x.copy(), P.copy()
         return self.x
 
-    def update(self, z) -> np.ndarray:
+    def update(self, z: npt.ArrayLike) -> np.ndarray:
         """Measurement update with *z* (length m); returns ``x``."""
         z = np.atleast_1d(np.asarray(z, dtype=float))
         if z.shape != (self.m,):
@@ -179,12 +184,15 @@ class KalmanFilter:
         self.x_post, self.P_post = self.x.copy(), self.P.copy()
         return self.x
 
-    def step(self, z, u=None) -> np.ndarray:
+    def step(self, z: npt.ArrayLike, u: npt.ArrayLike | None = None) -> np.ndarray:
         """``predict(u)`` then ``update(z)``."""
         self.predict(u)
         return self.update(z)
 
-    def filter(self, zs, us=None) -> tuple[np.ndarray, np.ndarray]:
+    def filter(
+        self, zs: np.ndarray | Sequence[npt.ArrayLike],
+        us: np.ndarray | Sequence[npt.ArrayLike] | None = None,
+    ) -> tuple[np.ndarray, np.ndarray]:
         """Offline: predict/update over rows of *zs* (and *us*); returns states (N, n) and
         covariances (N, n, n).  Continues from the current state."""
         Z = np.asarray(zs, dtype=float).reshape(len(zs), -1)
@@ -218,7 +226,9 @@ class KalmanFilter:
         return KalmanCost(flops=_kf_flops(self.n, self.m, p), seconds=sec, n=self.n, m=self.m)
 
 
-def steady_state_gain(*, F, H, Q, R) -> tuple[np.ndarray, np.ndarray]:
+def steady_state_gain(
+    *, F: npt.ArrayLike, H: npt.ArrayLike, Q: npt.ArrayLike, R: npt.ArrayLike
+) -> tuple[np.ndarray, np.ndarray]:
     """Steady-state Kalman gain ``K`` and prior covariance ``P`` (DARE).
 
     ``P = F P Fᵀ − F P Hᵀ (H P Hᵀ + R)⁻¹ H P Fᵀ + Q`` solved with
@@ -253,7 +263,10 @@ class SteadyStateKalmanFilter:
         Initial state.
     """
 
-    def __init__(self, *, F, H, K, B=None, x0=None) -> None:
+    def __init__(
+        self, *, F: npt.ArrayLike, H: npt.ArrayLike, K: npt.ArrayLike, B: npt.ArrayLike | None = None,
+        x0: npt.ArrayLike | None = None,
+    ) -> None:
         self.F = np.atleast_2d(np.asarray(F, dtype=float))
         n = self.F.shape[0]
         self.H = np.atleast_2d(np.asarray(H, dtype=float))
@@ -268,7 +281,7 @@ class SteadyStateKalmanFilter:
         """Back to ``x0``."""
         self.x = self._x0.copy()
 
-    def predict(self, u=None) -> np.ndarray:
+    def predict(self, u: npt.ArrayLike | None = None) -> np.ndarray:
         """``x⁻ = F x + B u``."""
         # x⁻ = F x + B u
         self.x = self.F @ self.x
@@ -276,7 +289,7 @@ class SteadyStateKalmanFilter:
             self.x = self.x + self.B @ np.atleast_1d(np.asarray(u, dtype=float))
         return self.x
 
-    def update(self, z) -> np.ndarray:
+    def update(self, z: npt.ArrayLike) -> np.ndarray:
         """``x = x⁻ + K (z − H x⁻)``."""
         # x = x⁻ + K (z − H x⁻)
         self.x = self.x + self.K @ (np.atleast_1d(np.asarray(z, dtype=float)) - self.H @ self.x)
@@ -288,7 +301,9 @@ class SteadyStateKalmanFilter:
         return 2 * self.n * self.n + 2 * self.n * p + 4 * self.m * self.n + self.n
 
 
-def angle_bias_model(*, dt: float, q_angle: float, q_bias: float, r_angle: float):
+def angle_bias_model(
+    *, dt: float, q_angle: float, q_bias: float, r_angle: float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """``(F, B, H, Q, R)`` of the angle + gyro-bias model.
 
     State ``x = [θ (rad), b (rad/s)]``, input the gyro rate ω (rad/s), measurement the
@@ -328,7 +343,7 @@ class AngleBiasKalman(KalmanFilter):
     """
 
     def __init__(self, *, dt: float, q_angle: float = 1e-4, q_bias: float = 1e-6, r_angle: float = 1e-3,
-                 theta0: float = 0.0, bias0: float = 0.0, P0=None) -> None:
+                 theta0: float = 0.0, bias0: float = 0.0, P0: npt.ArrayLike | None = None) -> None:
         F, B, H, Q, R = angle_bias_model(dt=dt, q_angle=q_angle, q_bias=q_bias, r_angle=r_angle)
         super().__init__(F=F, H=H, Q=Q, R=R, B=B, x0=[theta0, bias0],
                          P0=np.diag([1.0, 0.01]) if P0 is None else P0)
@@ -350,7 +365,7 @@ class AngleBiasKalman(KalmanFilter):
         self.update([theta_a])
         return self.theta
 
-    def filter_imu(self, theta_a, omega) -> tuple[np.ndarray, np.ndarray]:
+    def filter_imu(self, theta_a: npt.ArrayLike, omega: npt.ArrayLike) -> tuple[np.ndarray, np.ndarray]:
         """Offline over arrays: angle (rad) and bias (rad/s) after each sample."""
         th = as_1d(theta_a, "theta_a")
         w = as_1d(omega, "omega")

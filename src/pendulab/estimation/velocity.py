@@ -16,6 +16,7 @@ Both recursions are :mod:`pendulab.estimation._kernels` steps (``fd_velocity_ste
 from __future__ import annotations
 
 import numpy as np
+import numpy.typing as npt
 
 from .. import layout as L
 from .._arrays import as_1d
@@ -68,7 +69,7 @@ class ExponentialSmoother:
 
         return float(lowpass_step(self._st, float(v), self.alpha))
 
-    def filter(self, v) -> np.ndarray:
+    def filter(self, v: npt.ArrayLike) -> np.ndarray:
         """Offline over an array (the same step, compiled), continuing the current state."""
         from ._kernels import lowpass_run
 
@@ -127,7 +128,7 @@ class FirstOrderVelocityFilter:
 
         return float(fd_velocity_step(self._st, float(position), self.h, self.a, 1))
 
-    def filter(self, position) -> np.ndarray:
+    def filter(self, position: npt.ArrayLike) -> np.ndarray:
         """Offline over an array of positions (the same step, compiled), continuing the state."""
         from ._kernels import fd_velocity_run
 
