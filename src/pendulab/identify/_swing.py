@@ -22,16 +22,19 @@ with ``cache=True``: a second process loads them from disk instead of compiling.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 
+_jit: Callable[[Callable[..., Any]], Callable[..., Any]]
 try:
     from numba import njit
 
     _jit = njit(cache=True, nogil=True, error_model="numpy")
 except ImportError:  # pragma: no cover - numba is in the "sim" extra; pure Python still works
 
-    def _jit(f):
+    def _jit(f: Callable[..., Any]) -> Callable[..., Any]:
         return f
 
 
@@ -42,7 +45,7 @@ NCOL = 6
 
 
 @_jit
-def _f(z, s, w2, a, c, q, out):
+def _f(z: np.ndarray, s: float, w2: float, a: float, c: float, q: float, out: np.ndarray) -> None:
     """Derivative of z = (θ, θ̇[, ∂θ/∂cols, ∂θ̇/∂cols]) with the Coulomb sign frozen at s."""
     th = z[0]
     om = z[1]
@@ -63,7 +66,10 @@ def _f(z, s, w2, a, c, q, out):
 
 
 @_jit
-def _rk4(z, s, h, w2, a, c, q, work, out):
+def _rk4(
+    z: np.ndarray, s: float, h: float, w2: float, a: float, c: float, q: float, work: np.ndarray,
+    out: np.ndarray,
+) -> None:
     """out = z advanced by one RK4 step h (sign frozen); work: (5, z.size) scratch."""
     k1, k2, k3, k4, tmp = work[0], work[1], work[2], work[3], work[4]
     n = z.size
@@ -82,7 +88,7 @@ def _rk4(z, s, h, w2, a, c, q, work, out):
 
 
 @_jit
-def _stick(z):
+def _stick(z: np.ndarray) -> float:
     z[1] = 0.0
     if z.size > 2:
         for j in range(NCOL):
@@ -91,7 +97,10 @@ def _stick(z):
 
 
 @_jit
-def _advance(z, s, h, w2, a, c, q, work, y):
+def _advance(
+    z: np.ndarray, s: float, h: float, w2: float, a: float, c: float, q: float, work: np.ndarray,
+    y: np.ndarray,
+) -> float:
     """Advance z in place by h; s is the Coulomb sign of the motion (0: stuck).  Returns the
     sign after the step.  y: scratch of z's size."""
     n = z.size
@@ -139,13 +148,13 @@ def _advance(z, s, h, w2, a, c, q, work, y):
 
 
 @_jit
-def _nsub(dt, hmax):
+def _nsub(dt: float, hmax: float) -> int:
     n = int(math.ceil(dt / hmax - 1e-9))
     return n if n > 1 else 1
 
 
 @_jit
-def _sign0(om):
+def _sign0(om: float) -> float:
     if om > 0.0:
         return 1.0
     if om < 0.0:
@@ -154,7 +163,10 @@ def _sign0(om):
 
 
 @_jit
-def simulate(t, starts, stops, x0, p, hmax, th_out, om_out):
+def simulate(
+    t: np.ndarray, starts: np.ndarray, stops: np.ndarray, x0: np.ndarray, p: np.ndarray, hmax: float,
+    th_out: np.ndarray, om_out: np.ndarray,
+) -> None:
     """Integrate each segment ``[starts[s], stops[s])`` from its state ``x0[s]`` (θ, θ̇) with
     parameters ``p = (w2, a, c, q)``; θ and θ̇ at every stamp go to *th_out*, *om_out*."""
     w2, a, c, q = p[0], p[1], p[2], p[3]
@@ -179,7 +191,10 @@ def simulate(t, starts, stops, x0, p, hmax, th_out, om_out):
 
 
 @_jit
-def normal_equations(t, y, starts, stops, x0, p, hmax, A, b, ssr):
+def normal_equations(
+    t: np.ndarray, y: np.ndarray, starts: np.ndarray, stops: np.ndarray, x0: np.ndarray, p: np.ndarray,
+    hmax: float, A: np.ndarray, b: np.ndarray, ssr: np.ndarray,
+) -> None:
     """Per segment ``g``: ``A[g] = Jᵀ J``, ``b[g] = Jᵀ r`` and ``ssr[g] = rᵀ r`` of the angle
     residual ``r = θ_sim − y`` over the columns (w2, a, c, q, θ0, θ̇0)."""
     w2, a, c, q = p[0], p[1], p[2], p[3]

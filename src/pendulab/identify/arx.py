@@ -19,12 +19,16 @@ from __future__ import annotations
 import math
 from collections.abc import Iterable
 from dataclasses import dataclass
-from typing import Literal
+from typing import TYPE_CHECKING, Literal
 
 import numpy as np
+import numpy.typing as npt
 
 from ..errors import DesignError, ParameterError
 from ..records import DataError, as_1d, check_min_samples, check_time, fit_percent
+
+if TYPE_CHECKING:
+    import control
 
 __all__ = ["ARX", "OutputError", "OrderScore", "select_order", "d2c"]
 
@@ -61,18 +65,18 @@ class _LinearModel:
     den_q_: np.ndarray
     dt_: float
 
-    def simulate(self, u) -> np.ndarray:
+    def simulate(self, u: npt.ArrayLike) -> np.ndarray:
         """Free-run (simulated) output for input *u*, zero initial conditions."""
         from scipy.signal import lfilter
 
         return lfilter(self.num_q_, self.den_q_, as_1d(u, "u"))
 
-    def score(self, t, u, y) -> float:
+    def score(self, t: npt.ArrayLike, u: npt.ArrayLike, y: npt.ArrayLike) -> float:
         """Simulation fit percent ``100 (1 − NRMSE)`` on ``(t, u, y)``."""
         del t
         return fit_percent(as_1d(y, "y"), self.simulate(u))
 
-    def transfer_function(self):
+    def transfer_function(self) -> control.TransferFunction:
         """The model as a discrete :class:`control.TransferFunction` (sample time ``dt_``)."""
         import control
 
@@ -80,7 +84,7 @@ class _LinearModel:
         num = np.trim_zeros(num, "f")
         return control.tf(num if num.size else [0.0], den, self.dt_)
 
-    def to_continuous(self):
+    def to_continuous(self) -> control.TransferFunction:
         """The model converted to continuous time (ZOH inverse, :func:`d2c`)."""
         return d2c(self.transfer_function())
 
@@ -120,7 +124,7 @@ class ARX(_LinearModel):
     def __repr__(self) -> str:
         return f"ARX(na={self.na}, nb={self.nb}, nk={self.nk})"
 
-    def fit(self, t, u, y) -> ARX:
+    def fit(self, t: npt.ArrayLike, u: npt.ArrayLike, y: npt.ArrayLike) -> ARX:
         """Estimate from input *u* and output *y* sampled at uniform times *t* (s)."""
         _check_orders(self.na, self.nb, self.nk)
         u = as_1d(u, "u")
@@ -146,7 +150,7 @@ class ARX(_LinearModel):
         self.fit_percent_ = self.score(t, u, y)
         return self
 
-    def predict(self, u, y) -> np.ndarray:
+    def predict(self, u: npt.ArrayLike, y: npt.ArrayLike) -> np.ndarray:
         """One-step-ahead prediction ``ŷ(k | k−1)`` (first samples copied from *y*)."""
         u = as_1d(u, "u")
         y = as_1d(y, "y")
@@ -180,7 +184,7 @@ class OutputError(_LinearModel):
     def __repr__(self) -> str:
         return f"OutputError(nb={self.nb}, nf={self.nf}, nk={self.nk})"
 
-    def fit(self, t, u, y) -> OutputError:
+    def fit(self, t: npt.ArrayLike, u: npt.ArrayLike, y: npt.ArrayLike) -> OutputError:
         """Estimate from *u*, *y* at uniform times *t* (s), starting from an ARX fit."""
         from scipy.optimize import least_squares
         from scipy.signal import lfilter
@@ -192,7 +196,7 @@ class OutputError(_LinearModel):
         arx = ARX(na=self.nf, nb=self.nb, nk=self.nk).fit(t, u, y)
         z = np.zeros(self.nk)
 
-        def resid(p):
+        def resid(p: np.ndarray) -> np.ndarray:
             f = np.concatenate([[1.0], p[: self.nf]])
             if self.nf and np.max(np.abs(np.roots(f))) >= 1.0:
                 return 1e3 * (y - 0.0)  # unstable candidate: large, smooth penalty
@@ -233,9 +237,9 @@ _DEFAULT_ORDERS: tuple[tuple[int, int, int], ...] = tuple((n, n, 1) for n in ran
 
 
 def select_order(
-    t,
-    u,
-    y,
+    t: npt.ArrayLike,
+    u: npt.ArrayLike,
+    y: npt.ArrayLike,
     *,
     orders: Iterable[tuple[int, int, int]] = _DEFAULT_ORDERS,
     criterion: Literal["aic", "validation"] = "aic",
@@ -284,7 +288,7 @@ def select_order(
     return fitted[best], table
 
 
-def d2c(sysd):
+def d2c(sysd: control.TransferFunction | control.StateSpace) -> control.TransferFunction:
     """Continuous equivalent of a zero-order-hold sampled model (inverse of ``c2d(…, "zoh")``).
 
     Uses the matrix logarithm of the augmented matrix,

@@ -54,9 +54,10 @@ import math
 import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
+import numpy.typing as npt
 
 from ..errors import ParameterError
 from ..records import (
@@ -72,6 +73,14 @@ from ..records import (
     check_time,
     fit_percent,
 )
+
+if TYPE_CHECKING:
+    from typing import TypeAlias
+
+    from matplotlib.figure import Figure
+
+    #: one record's samples, or several records' (a sequence of 1-D arrays)
+    _Samples: TypeAlias = np.ndarray | Sequence[float] | Sequence[np.ndarray] | Sequence[Sequence[float]]
 
 __all__ = [
     "TERMS",
@@ -176,7 +185,8 @@ class SwingRecord:
     reference: AngleReference = "upright"
 
     @classmethod
-    def from_measured(cls, t, theta, *, omega=None, angle_unit: AngleUnit = "rad",
+    def from_measured(cls, t: npt.ArrayLike, theta: npt.ArrayLike, *, omega: npt.ArrayLike | None = None,
+                      angle_unit: AngleUnit = "rad",
                       angle_reference: AngleReference = "upright", name: str = "record",
                       uneven: UnevenPolicy = "keep") -> SwingRecord:
         """Convert a record as measured: *t* in s, *theta* (and *omega*, per second) in
@@ -228,7 +238,7 @@ def _hmax(w0: float) -> float:
     return 0.02 / max(w0, 1e-6)
 
 
-def simulate_swing(t, *, theta0: float, omega0: float = 0.0, w0: float, Fv_over_J: float = 0.0,
+def simulate_swing(t: npt.ArrayLike, *, theta0: float, omega0: float = 0.0, w0: float, Fv_over_J: float = 0.0,
                    Fc_over_J: float = 0.0, Fq_over_J: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
     """Simulated free swing ``(θ, θ̇)`` at the time stamps *t* (s, any spacing), from the state
     ``(theta0, omega0)`` at ``t[0]`` (rad from upright, rad/s)."""
@@ -243,7 +253,7 @@ def simulate_swing(t, *, theta0: float, omega0: float = 0.0, w0: float, Fv_over_
     return th, om
 
 
-def simulate_decay(*, t, theta0: float, model: PendulumModel, Fv: float = 0.0, Fc: float = 0.0,
+def simulate_decay(*, t: npt.ArrayLike, theta0: float, model: PendulumModel, Fv: float = 0.0, Fc: float = 0.0,
                    Fq: float = 0.0, omega0: float = 0.0) -> np.ndarray:
     """Simulated free decay of a :class:`PendulumModel` in physical units: the angle (rad from
     upright) at the time stamps *t* (s), from ``(theta0, omega0)``.
@@ -337,7 +347,7 @@ def _equation_error(smooth: Sequence[tuple[np.ndarray, np.ndarray, np.ndarray]],
         if tu.size < L + 2:
             continue
 
-        def cum(f, h=h):
+        def cum(f: np.ndarray, h: float = h) -> np.ndarray:
             return np.concatenate([[0.0], np.cumsum(0.5 * h * (f[1:] + f[:-1]))])
 
         cs, cg, cq = cum(np.sin(ths)), cum(np.sign(oms)), cum(oms * np.abs(oms))
@@ -658,7 +668,8 @@ class FrictionIdentifier:
         return self.J, self.mgl, "given" if given else None
 
     # -- fitting ---------------------------------------------------------------------------
-    def fit(self, t, theta, *, omega=None, names: Sequence[str] | None = None,
+    def fit(self, t: _Samples, theta: _Samples, *, omega: _Samples | None = None,
+            names: Sequence[str] | None = None,
             validation: Sequence[tuple] = ()) -> FrictionIdentifier:
         """Identify from one record (arrays) or several (sequences of arrays).
 
@@ -684,7 +695,8 @@ class FrictionIdentifier:
                for i, v in enumerate(validation)]
         return self.fit_records(recs, validation=val)
 
-    def _record(self, t, theta, omega, name: str) -> SwingRecord:
+    def _record(self, t: npt.ArrayLike, theta: npt.ArrayLike, omega: npt.ArrayLike | None,
+                name: str) -> SwingRecord:
         return SwingRecord.from_measured(t, theta, omega=omega, angle_unit=self.angle_unit,
                                          angle_reference=self.angle_reference, name=name)
 
@@ -790,7 +802,9 @@ class FrictionIdentifier:
                 f"above the noise ({sw.periods:g} periods; need {self.min_periods:g}); record longer")
         return sw
 
-    def _segment_states(self, recs, smooth, starts, seg_rec) -> np.ndarray:
+    def _segment_states(self, recs: Sequence[SwingRecord],
+                        smooth: Sequence[tuple[np.ndarray, np.ndarray, np.ndarray]],
+                        starts: np.ndarray, seg_rec: np.ndarray) -> np.ndarray:
         """Initial (θ, θ̇) of each segment from the smoothed record or its velocity column."""
         X = np.empty((starts.size, 2))
         offs = np.r_[0, np.cumsum([r.t.size for r in recs])]
@@ -802,8 +816,9 @@ class FrictionIdentifier:
             X[s, 1] = rec.omega[i - offs[r]] if rec.omega is not None else np.interp(ti, tu, oms)
         return X
 
-    def _score_law(self, f: _LawFit, prob: _Problem, n_eff: float, recs, val, window,
-                   swings, vswings) -> None:
+    def _score_law(self, f: _LawFit, prob: _Problem, n_eff: float, recs: Sequence[SwingRecord],
+                   val: Sequence[SwingRecord], window: float, swings: Sequence[_Swing],
+                   vswings: Sequence[_Swing]) -> None:
         sol = f.sol
         k = len(sol.cols)
         P = k + 2 * prob.nseg
@@ -873,7 +888,8 @@ class FrictionIdentifier:
                              f"{unit} (95 %) in {law_name(richest.law)}; reported as 0")
         return chosen, flags
 
-    def _set_results(self, f: _LawFit, fits, recs, w0_zc, J, mgl, source) -> None:
+    def _set_results(self, f: _LawFit, fits: Sequence[_LawFit], recs: Sequence[SwingRecord], w0_zc: float,
+                     J: float | None, mgl: float | None, source: str | None) -> None:
         p = f.sol.p
         w0 = math.sqrt(p[0])
         self.law_ = f.law
@@ -955,7 +971,7 @@ class FrictionIdentifier:
                                    f"{self.mgl_:.4g} N·m from the records: check J or mgl")
 
     # -- using the result ------------------------------------------------------------------
-    def predict(self, t, *, theta0: float, omega0: float = 0.0) -> np.ndarray:
+    def predict(self, t: npt.ArrayLike, *, theta0: float, omega0: float = 0.0) -> np.ndarray:
         """Simulated angle at the time stamps *t* (s) from ``(theta0, omega0)`` at ``t[0]``,
         all in ``angle_unit`` from ``angle_reference`` (velocity per second)."""
         th0 = math.radians(theta0) if self.angle_unit == "deg" else theta0
@@ -968,7 +984,7 @@ class FrictionIdentifier:
             th = th - math.pi
         return np.rad2deg(th) if self.angle_unit == "deg" else th
 
-    def score(self, t, theta, omega=None) -> float:
+    def score(self, t: npt.ArrayLike, theta: npt.ArrayLike, omega: npt.ArrayLike | None = None) -> float:
         """Fit percent of a record (``angle_unit`` from ``angle_reference``) simulated from the
         state it starts in (see :meth:`SwingRecord.start_state`)."""
         rec = self._record(t, theta, omega, "scored record")
@@ -1008,7 +1024,7 @@ class FrictionIdentifier:
                                      "stderr": self.physical_stderr_}})
         return out
 
-    def plot_record(self, i: int = 0, *, validation: bool = False, axes=None):
+    def plot_record(self, i: int = 0, *, validation: bool = False, axes: Any = None) -> Figure:
         """Measured vs fitted angle of record *i* (simulated from its own start) and the
         residual, in the record's unit; returns the Figure.
 
@@ -1071,7 +1087,7 @@ def _segments(recs: Sequence[SwingRecord], length: float) -> tuple[np.ndarray, n
     return np.array(starts), np.array(stops), np.array(which)
 
 
-def _merge(starts: np.ndarray, seg_rec: np.ndarray, recs, length: float) -> np.ndarray:
+def _merge(starts: np.ndarray, seg_rec: np.ndarray, recs: Sequence[SwingRecord], length: float) -> np.ndarray:
     """Indices of the stage-1 segments that start a stage-2 segment of about *length* s."""
     t = np.concatenate([r.t for r in recs])
     keep = []
@@ -1177,7 +1193,7 @@ def _plant_equivalent(plant: Any, angle_state: str) -> tuple[float, float]:
     par = plant.param_vector
     u = np.zeros(len(gen.INPUTS))
 
-    def acc(theta, omega, fv):
+    def acc(theta: float, omega: float, fv: float) -> float:
         x = np.zeros(len(gen.STATES))
         x[i_th], x[i_om] = theta, omega
         q = par.copy()

@@ -32,6 +32,7 @@ from pathlib import Path
 from typing import Literal
 
 import numpy as np
+import numpy.typing as npt
 
 from ..errors import ParameterError
 from ..records import CsvData, DataError, DataWarning, as_1d, fit_percent, read_csv
@@ -151,9 +152,9 @@ class DCMotorIdentifier:
         locked_voltage: float,
         locked_current: float,
         tau_e: float,
-        voltage,
-        current,
-        speed,
+        voltage: npt.ArrayLike,
+        current: npt.ArrayLike,
+        speed: npt.ArrayLike,
         tau_m: float,
     ) -> DCMotorIdentifier:
         """Compute the parameters from the bench results.
@@ -228,7 +229,7 @@ class DCMotorIdentifier:
         self.fit_percent_ = fit_percent(emf, k * w)
         return self
 
-    def score(self, *, voltage, current, speed) -> float:
+    def score(self, *, voltage: npt.ArrayLike, current: npt.ArrayLike, speed: npt.ArrayLike) -> float:
         """Fit percent of ``k ω`` against ``U − Ra I`` on (other) steady-speed data."""
         U = as_1d(voltage, "voltage")
         current_a = as_1d(current, "current") * _CURRENT[self.current_unit]

@@ -22,9 +22,14 @@ envelope the peaks follow; the nonlinear free-swing fit is
 from __future__ import annotations
 
 import math
-from typing import Literal
+from typing import TYPE_CHECKING, Literal
 
 from ..errors import ParameterError
+
+if TYPE_CHECKING:
+    import control
+    import numpy as np
+    import numpy.typing as npt
 
 __all__ = [
     "zeta_from_decrement",
@@ -82,7 +87,7 @@ def period_growth(amplitude: float) -> float:
     return float(2.0 * ellipk(math.sin(amplitude / 2.0) ** 2) / math.pi - 1.0)
 
 
-def envelope(te, ee) -> dict:
+def envelope(te: npt.ArrayLike, ee: npt.ArrayLike) -> dict:
     """Which envelope the decay peaks follow: exponential (viscous damping: ``ln|peak|`` linear
     in time) or linear (Coulomb friction: ``|peak|`` linear in time).
 
@@ -108,8 +113,8 @@ def envelope(te, ee) -> dict:
     return {"exponential_rms": r_exp, "linear_rms": r_lin, "fits": fits}
 
 
-def model_response(t, *, gain: float, zeta: float, wn: float, response: Response = "impulse",
-                   amplitude: float = 1.0):
+def model_response(t: npt.ArrayLike, *, gain: float, zeta: float, wn: float, response: Response = "impulse",
+                   amplitude: float = 1.0) -> np.ndarray:
     """Response of ``gain wn² / (s² + 2 ζ wn s + wn²)`` to an impulse of area / a step of height
     *amplitude*, at times *t* (s) measured from the input (underdamped, ``0 <= ζ < 1``)."""
     import numpy as np
@@ -126,7 +131,7 @@ def model_response(t, *, gain: float, zeta: float, wn: float, response: Response
     return amplitude * y
 
 
-def decay_centre(y) -> float:
+def decay_centre(y: npt.ArrayLike) -> float:
     """Centre a decaying oscillation swings about: the mean of the midpoints of consecutive
     extrema (their alternating bias from the decay cancels), prominent ones only."""
     import numpy as np
@@ -153,7 +158,9 @@ def decay_centre(y) -> float:
     return float(np.mean(0.5 * (a[1:] + a[:-1])))
 
 
-def decay_extrema(t, y, *, final: float = 0.0):
+def decay_extrema(
+    t: npt.ArrayLike, y: npt.ArrayLike, *, final: float = 0.0
+) -> tuple[np.ndarray, np.ndarray]:
     """Alternating extrema of ``y − final`` above the noise floor: ``(times s, signed values)``.
 
     Successive extrema are half a damped period apart.  The noise floor is five times the
@@ -278,7 +285,7 @@ class SecondOrderIdentifier:
                 f"amplitude={self.amplitude!r}, min_periods={self.min_periods!r}, "
                 f"angle_unit={self.angle_unit!r})")
 
-    def fit(self, t, y) -> SecondOrderIdentifier:
+    def fit(self, t: npt.ArrayLike, y: npt.ArrayLike) -> SecondOrderIdentifier:
         """Identify the model from samples ``y`` at times ``t`` (s).
 
         Raises
@@ -330,9 +337,9 @@ class SecondOrderIdentifier:
         if self.response == "step":
             gain = (final - y0) / self.amplitude
         else:
-            basis = model_response(tt, gain=1.0, zeta=zeta, wn=wn, response="impulse",
-                                   amplitude=self.amplitude)
-            gain = float(basis @ y / (basis @ basis))
+            unit = model_response(tt, gain=1.0, zeta=zeta, wn=wn, response="impulse",
+                                  amplitude=self.amplitude)
+            gain = float(unit @ y / (unit @ unit))
         self.delta_ = float(delta)
         self.periods_ = n_half / 2.0
         self.amplitude_ = float(np.max(np.abs(ee)))
@@ -362,14 +369,14 @@ class SecondOrderIdentifier:
 
             if self.response == "impulse":
                 # free decay with a phase and an offset: linear in (offset, B, C) given (ζ, ωn)
-                def basis(p):
+                def basis(p: np.ndarray) -> np.ndarray:
                     z, w = p
                     env = np.exp(-z * w * tt)
                     wdp = w * math.sqrt(max(1.0 - z * z, 1e-12))
                     return np.column_stack([np.ones_like(tt), env * np.cos(wdp * tt),
                                             env * np.sin(wdp * tt)])
 
-                def resid(p):
+                def resid(p: np.ndarray) -> np.ndarray:
                     B = basis(p)
                     c, *_ = np.linalg.lstsq(B, y, rcond=None)
                     return B @ c - y
@@ -382,7 +389,7 @@ class SecondOrderIdentifier:
                 wd_ls = wn * math.sqrt(1.0 - zeta**2)
                 gain = self._coef[2] * wd_ls / (wn**2 * self.amplitude)
             else:
-                def resid(p):
+                def resid(p: np.ndarray) -> np.ndarray:
                     return y0 + model_response(tt, gain=p[0], zeta=p[1], wn=p[2],
                                                response=self.response, amplitude=self.amplitude) - y
 
@@ -401,7 +408,7 @@ class SecondOrderIdentifier:
         self.fit_percent_ = self.score(t, y + 0.0)
         return self
 
-    def predict(self, t):
+    def predict(self, t: npt.ArrayLike) -> np.ndarray:
         """Model response at times *t* (s, same clock as the data given to :meth:`fit`)."""
         import numpy as np
 
@@ -414,13 +421,13 @@ class SecondOrderIdentifier:
         return y0 + model_response(tt, gain=self.gain_, zeta=self.zeta_, wn=self.wn_,
                                    response=self.response, amplitude=self.amplitude)
 
-    def score(self, t, y) -> float:
+    def score(self, t: npt.ArrayLike, y: npt.ArrayLike) -> float:
         """Fit percent ``100 (1 − NRMSE)`` of the model on ``(t, y)``."""
         from ..records import fit_percent
 
         return fit_percent(y, self.predict(t))
 
-    def transfer_function(self):
+    def transfer_function(self) -> control.TransferFunction:
         """The identified model as a :class:`control.TransferFunction`."""
         import control
 
