@@ -3,13 +3,14 @@
 from __future__ import annotations
 
 import numpy as np
+import numpy.typing as npt
 
 from .errors import DataError
 
 __all__ = ["as_1d"]
 
 
-def as_1d(x, name: str) -> np.ndarray:
+def as_1d(x: npt.ArrayLike, name: str) -> np.ndarray:
     """A finite float 1-D array, or a :class:`~pendulab.errors.DataError` naming *name*."""
     a = np.asarray(x, dtype=float)
     if a.ndim == 0:

@@ -19,16 +19,27 @@ Each design function takes the named ``control.StateSpace`` that ``Plant.lineari
 from __future__ import annotations
 
 import math
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Any, Literal, TypeVar
 
 import numpy as np
 
 from .errors import DesignError, ParameterError, unknown
 
+if TYPE_CHECKING:
+    import control
+    from _typeshed import DataclassInstance
+
+    from .design.pid import PIDDesign
+    from .design.rst import RSTDesign
+    from .design.statefeedback import StateFeedbackDesign
+    from .plants.base import Plant
+
+_Design = TypeVar("_Design", bound="DataclassInstance")
+
 __all__ = ["plant", "lqr", "dlqr", "place", "pidtune", "pid_analytic", "rst"]
 
 
-def plant(name: str, *, form: str | None = None, input: str | None = None, **params: float):
+def plant(name: str, *, form: str | None = None, input: str | None = None, **params: float) -> Plant:
     """A plant by preset name (``"furuta/srv02-high-gear"``) or kind (``"cartpole"``), with
     parameter overrides as keywords (``pl.plant("cartpole", m=0.2)``, SI units).
 
@@ -49,7 +60,7 @@ def plant(name: str, *, form: str | None = None, input: str | None = None, **par
     return get_plant(name, overrides=params, form=form, input=input)
 
 
-def _ss(sys: Any):
+def _ss(sys: Any) -> control.StateSpace:
     from .analysis._lti import to_statespace
 
     try:
@@ -66,13 +77,13 @@ def _meta(sys: Any, ss: Any) -> dict[str, Any]:
             "state_names": tuple(ss.state_labels)}
 
 
-def _attach(d: Any, sys: Any, ss: Any, **extra: Any):
+def _attach(d: _Design, sys: Any, ss: Any, **extra: Any) -> _Design:
     import dataclasses
 
     return dataclasses.replace(d, **_meta(sys, ss), **extra)
 
 
-def lqr(sys: Any, Q: Any, R: Any, *, N: Any = None):
+def lqr(sys: Any, Q: Any, R: Any, *, N: Any = None) -> StateFeedbackDesign:
     """Continuous-time LQR on ``sys`` (the gain is run sampled by ``controller(dt)``).
 
     ``Q`` is a matrix or its diagonal, ``R`` a matrix or a scalar.  Returns a
@@ -86,7 +97,7 @@ def lqr(sys: Any, Q: Any, R: Any, *, N: Any = None):
     return _attach(_lqr(ss.A, ss.B, Q, R, N=N), sys, ss)
 
 
-def dlqr(sys: Any, Q: Any, R: Any, dt: float | None = None):
+def dlqr(sys: Any, Q: Any, R: Any, dt: float | None = None) -> StateFeedbackDesign:
     """Discrete LQR: on ``sys`` itself when it is discrete, else on its zero-order-hold model at
     ``dt`` seconds.  The result runs at that period (``.controller()`` needs no ``dt``)."""
     from .design.discretize import discretize
@@ -105,7 +116,7 @@ def dlqr(sys: Any, Q: Any, R: Any, dt: float | None = None):
     return _attach(_dlqr(d.A, d.B, Q, R, dt=float(dt)), sys, ss)
 
 
-def place(sys: Any, poles: Any):
+def place(sys: Any, poles: Any) -> StateFeedbackDesign:
     """Pole placement: ``eig(A - BK) = poles`` (s-plane for a continuous ``sys``, z-plane for a
     discrete one)."""
     from .design.statefeedback import place as _place
@@ -114,7 +125,7 @@ def place(sys: Any, poles: Any):
     return _attach(_place(ss.A, ss.B, poles), sys, ss, dt=float(ss.dt) if ss.dt else None)
 
 
-def _siso(sys: Any, output: str | int | None):
+def _siso(sys: Any, output: str | int | None) -> tuple[control.TransferFunction, str]:
     """The minimal transfer function of the channel ``input -> output`` (states the channel does
     not see, such as a wheel angle under a tilt PID, drop out: check them with ``simulate``)."""
     from .analysis._lti import channel_index
@@ -131,7 +142,7 @@ def _siso(sys: Any, output: str | int | None):
 
 
 def pidtune(sys: Any, *, output: str | int | None = None, type: Literal["PI", "PD", "PID"] = "PID",
-            phase_margin: float = 60.0, crossover: float | None = None):
+            phase_margin: float = 60.0, crossover: float | None = None) -> PIDDesign:
     """PID/PI/PD tuned by loop shaping at a target phase margin (MATLAB ``pidtune``-like) on the
     minimal transfer function of the channel ``input -> output`` of ``sys``.  Returns a
     :class:`~pendulab.design.PIDDesign` (``.gains``, ``.stepinfo``, ``.controller(dt)``)."""
@@ -146,7 +157,7 @@ def pidtune(sys: Any, *, output: str | int | None = None, type: Literal["PI", "P
 
 def pid_analytic(sys: Any, *, overshoot: float, settling: float, output: str | int | None = None,
                  type: Literal["PI", "PD", "PID"] = "PID", Ki: float | None = None, Tf: float = 0.0,
-                 band: float = 0.02):
+                 band: float = 0.02) -> PIDDesign:
     """PID through the dominant pole of an overshoot (%) / settling-time (s) spec
     (Phillips & Harbor, 002's method) on the channel ``input -> output`` of ``sys``."""
     import dataclasses
@@ -160,7 +171,7 @@ def pid_analytic(sys: Any, *, overshoot: float, settling: float, output: str | i
 
 def rst(sys: Any, *, dt: float, overshoot: float, settling: float, output: str | int | None = None,
         aux_poles: Any = (), integrator: bool = False, band: float = 0.02,
-        reference: Literal["tracking", "regulation"] = "tracking"):
+        reference: Literal["tracking", "regulation"] = "tracking") -> RSTDesign:
     """Digital RST pole placement (003's method) for the channel ``input -> output`` of a
     continuous ``sys``, sampled with ZOH at ``dt``, with the dominant poles of an overshoot (%) /
     settling-time (s) spec; ``reference="regulation"`` holds the output at its set point with zero

@@ -8,6 +8,7 @@ from __future__ import annotations
 import argparse
 import importlib
 import sys
+from typing import TextIO
 
 __all__ = ["main", "build_parser"]
 
@@ -98,7 +99,8 @@ def main(argv: list[str] | None = None) -> int:
 
     from .errors import OutputExistsError, PendulabError
 
-    def one_line(message, category, filename, lineno, file=None, line=None):  # noqa: ARG001
+    def one_line(message: Warning | str, category: type[Warning], filename: str, lineno: int,  # noqa: ARG001
+                 file: TextIO | None = None, line: str | None = None) -> None:
         print(f"pendulab {args.command}: warning: {message}", file=sys.stderr)
 
     previous = warnings.showwarning

@@ -7,6 +7,8 @@ non-zero exit code.
 
 from __future__ import annotations
 
+from types import ModuleType
+
 __all__ = [
     "PendulabError",
     "ParameterError",
@@ -89,7 +91,7 @@ class MissingExtraError(PendulabError, ImportError):
         self.extra = extra
 
 
-def require(module: str, *, what: str, extra: str):  # noqa: ANN201 - returns the module
+def require(module: str, *, what: str, extra: str) -> ModuleType:
     """Import an optional dependency or raise :class:`MissingExtraError` with the install hint."""
     import importlib
 

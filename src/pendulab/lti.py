@@ -9,8 +9,13 @@ current at -1000 rad/s next to a pendulum at 5 rad/s).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
+import numpy.typing as npt
+
+if TYPE_CHECKING:
+    import control
 
 __all__ = [
     "staircase",
@@ -34,7 +39,7 @@ def _tol(*mats: np.ndarray) -> float:
     return float(_RTOL * max(scale, 1e-300))
 
 
-def staircase(A: np.ndarray, B: np.ndarray, tol: float | None = None):
+def staircase(A: np.ndarray, B: np.ndarray, tol: float | None = None) -> tuple[np.ndarray, int]:
     """Orthogonal controllability staircase.
 
     Returns ``(Z, nc)`` with ``Z`` orthogonal such that in coordinates ``z = Z x`` the first
@@ -66,17 +71,19 @@ def staircase(A: np.ndarray, B: np.ndarray, tol: float | None = None):
     return Z, nc
 
 
-def controllable_rank(A, B) -> int:
+def controllable_rank(A: np.ndarray, B: np.ndarray) -> int:
     """Dimension of the controllable subspace of ``(A, B)``."""
     return staircase(A, B)[1]
 
 
-def observable_rank(A, C) -> int:
+def observable_rank(A: npt.ArrayLike, C: npt.ArrayLike) -> int:
     """Dimension of the observable subspace of ``(A, C)``."""
     return staircase(np.asarray(A).T, np.asarray(C).T)[1]
 
 
-def minimal_realization(A, B, C, D):
+def minimal_realization(
+    A: npt.ArrayLike, B: npt.ArrayLike, C: npt.ArrayLike, D: npt.ArrayLike
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Remove uncontrollable then unobservable modes.
 
     Returns
@@ -92,6 +99,7 @@ def minimal_realization(A, B, C, D):
         # unit couplings fall under the rank tolerance, and real states would be dropped
         from scipy.linalg import matrix_balance
 
+        scale: npt.NDArray[np.float64]
         _, (scale, perm) = matrix_balance(A, permute=False, separate=True)
         A = A * (1.0 / scale)[:, None] * scale[None, :]
         B = B / scale[:, None]
@@ -125,7 +133,9 @@ def clean_poly(c: np.ndarray, scale: float, rtol: float = 1e-9) -> np.ndarray:
     return c[nz[0] :] if nz.size else np.array([0.0])
 
 
-def minimal_tf(sys, *, input: int = 0, output: int = 0, name: str | None = None):
+def minimal_tf(
+    sys: control.StateSpace, *, input: int = 0, output: int = 0, name: str | None = None
+) -> control.TransferFunction:
     """SISO transfer function of a state-space channel after minimal realization.
 
     Exact pole–zero cancellations (uncontrollable or unobservable modes) are removed by the
@@ -146,7 +156,10 @@ def minimal_tf(sys, *, input: int = 0, output: int = 0, name: str | None = None)
     return control.tf(num, den, dt, **labels)
 
 
-def minimal_coeffs(A, B, C, D, *, input: int = 0, output: int = 0) -> tuple[np.ndarray, np.ndarray]:
+def minimal_coeffs(
+    A: npt.ArrayLike, B: npt.ArrayLike, C: npt.ArrayLike, D: npt.ArrayLike, *, input: int = 0,
+    output: int = 0,
+) -> tuple[np.ndarray, np.ndarray]:
     """Numerator and denominator (descending powers) of one channel after minimal realization
     (numpy only: what :func:`minimal_tf` wraps in a ``control.TransferFunction``)."""
     A, B, C, D = (np.atleast_2d(np.asarray(M, dtype=float)) for M in (A, B, C, D))
@@ -156,7 +169,9 @@ def minimal_coeffs(A, B, C, D, *, input: int = 0, output: int = 0) -> tuple[np.n
     return siso_coeffs(Am, Bm, Cm, Dm)
 
 
-def siso_coeffs(A, B, C, D) -> tuple[np.ndarray, np.ndarray]:
+def siso_coeffs(
+    A: npt.ArrayLike, B: npt.ArrayLike, C: npt.ArrayLike, D: npt.ArrayLike
+) -> tuple[np.ndarray, np.ndarray]:
     """Numerator and denominator (descending powers) of a SISO state-space model.
 
     ``num = det(sI - A + B C) - det(sI - A) + D det(sI - A)``; coefficients that are rounding
@@ -183,7 +198,7 @@ class TFSummary:
     dc_gain: float
 
 
-def tf_summary(tf) -> TFSummary:
+def tf_summary(tf: control.TransferFunction) -> TFSummary:
     """Plain-number summary of a SISO ``control.TransferFunction`` (continuous time).
 
     The DC gain is ``inf`` (signed) when the plant has a pole at ``s = 0`` that is not cancelled.
@@ -191,11 +206,11 @@ def tf_summary(tf) -> TFSummary:
     return coeff_summary(np.squeeze(tf.num[0][0]), np.squeeze(tf.den[0][0]))
 
 
-def coeff_summary(num, den) -> TFSummary:
+def coeff_summary(num: npt.ArrayLike, den: npt.ArrayLike) -> TFSummary:
     """:func:`tf_summary` of numerator/denominator coefficients (descending powers)."""
     num = np.atleast_1d(np.asarray(num, dtype=float))
     den = np.atleast_1d(np.asarray(den, dtype=float))
-    lead = den[0]
+    lead: float = den[0]
     num, den = num / lead, den / lead
     zeros = list(np.roots(num)) if len(num) > 1 else []
     poles = list(np.roots(den))

@@ -37,6 +37,7 @@ from pathlib import Path
 from typing import Literal
 
 import numpy as np
+import numpy.typing as npt
 
 from ._arrays import as_1d
 from .errors import DataError, DataWarning, ParameterError
@@ -364,7 +365,7 @@ def _check_step(h: float, unit: TimeUnit, name: str) -> None:
                         f"the time looks like seconds already; pass time_unit='s'")
 
 
-def seconds(t, unit: TimeUnit = "s", *, name: str = "t (time)") -> np.ndarray:
+def seconds(t: npt.ArrayLike, unit: TimeUnit = "s", *, name: str = "t (time)") -> np.ndarray:
     """Time stamps in *unit* converted to seconds, with a unit sanity check.
 
     Raises
@@ -382,7 +383,7 @@ def seconds(t, unit: TimeUnit = "s", *, name: str = "t (time)") -> np.ndarray:
 
 
 def check_time(
-    t,
+    t: npt.ArrayLike,
     *signals: np.ndarray,
     uneven: UnevenPolicy = "error",
     jitter: float = 0.25,
@@ -542,7 +543,7 @@ def _largest_swing(x: np.ndarray, tol: float) -> float:
 
 
 def angle_to_upright(
-    theta,
+    theta: npt.ArrayLike,
     *,
     unit: AngleUnit = "rad",
     reference: AngleReference = "upright",
@@ -611,7 +612,7 @@ def _full_scale(name: str, value: int, table: Mapping[int, float], unit: str) ->
     return table[value]
 
 
-def gyro_to_rad_s(x, *, unit: GyroUnit = "rad/s", full_scale: int = 250,
+def gyro_to_rad_s(x: npt.ArrayLike, *, unit: GyroUnit = "rad/s", full_scale: int = 250,
                   name: str = "gyro") -> np.ndarray:
     """Gyro rate as logged (rad/s, °/s, or raw MPU-6050 counts) in rad/s.
 
@@ -650,8 +651,8 @@ def gyro_to_rad_s(x, *, unit: GyroUnit = "rad/s", full_scale: int = 250,
     return np.deg2rad(a / lsb)
 
 
-def accel_to_g(ax, ay, az, *, unit: AccelUnit = "auto", full_scale: int = 2
-               ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def accel_to_g(ax: npt.ArrayLike, ay: npt.ArrayLike, az: npt.ArrayLike, *, unit: AccelUnit = "auto",
+               full_scale: int = 2) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Accelerometer axes as logged (g, m/s², or raw MPU-6050 counts) in g.
 
     Parameters
@@ -702,7 +703,7 @@ def accel_to_g(ax, ay, az, *, unit: AccelUnit = "auto", full_scale: int = 2
 # --------------------------------------------------------------------------------------------
 
 
-def nrmse(y, yhat) -> float:
+def nrmse(y: npt.ArrayLike, yhat: npt.ArrayLike) -> float:
     """Normalized RMS error ``||y − ŷ|| / ||y − mean(y)||`` (0 is perfect)."""
     y = np.asarray(y, dtype=float)
     yhat = np.asarray(yhat, dtype=float)
@@ -712,6 +713,6 @@ def nrmse(y, yhat) -> float:
     return float(np.linalg.norm(y - yhat) / den)
 
 
-def fit_percent(y, yhat) -> float:
+def fit_percent(y: npt.ArrayLike, yhat: npt.ArrayLike) -> float:
     """Fit in percent, ``100 (1 − NRMSE)`` (MATLAB's ``compare``; 100 is perfect)."""
     return 100.0 * (1.0 - nrmse(y, yhat))
