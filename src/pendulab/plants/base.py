@@ -99,6 +99,9 @@ class Plant:
     swing_uses_cos: ClassVar[bool] = True
     #: preset whose values are used when no parameters are given (None: dataclass defaults)
     default_preset: ClassVar[str | None] = None
+    #: the default linearization's ``A``, cached on the instance by the simulator's sample-time
+    #: check (:func:`pendulab.sim.engine.simulate`); absent until the first run
+    _pendulab_A_default: np.ndarray
 
     def __init__(
         self, params: Params | None = None, *, form: str | None = None, input: str | None = None

@@ -61,7 +61,7 @@ from ..layout import (
 
 
 @kernel(inline=True)
-def actuate(u, cfg):
+def actuate(u: float, cfg: np.ndarray) -> tuple[float, bool]:
     """Command -> applied actuator value: dead-zone compensation (map or offset), saturation,
     PWM, dead band, bridge drop.  Returns ``(applied, saturated)``."""
     umax = cfg[U_MAX]
@@ -90,7 +90,10 @@ def actuate(u, cfg):
 
 
 @kernel(inline=True)
-def sense(x, xdot, cfg, mode, spar, sst, y):
+def sense(
+    x: np.ndarray, xdot: np.ndarray, cfg: np.ndarray, mode: np.ndarray, spar: np.ndarray, sst: np.ndarray,
+    y: np.ndarray,
+) -> None:
     """Measurements of the state ``x`` into ``y`` (one control sample).
 
     ``xdot`` (the state derivative at this instant) feeds the IMU model, whose accelerometer
@@ -140,7 +143,7 @@ def sense(x, xdot, cfg, mode, spar, sst, y):
 
 
 @kernel(inline=True)
-def dist_output(t, dist, nd, y):
+def dist_output(t: float, dist: np.ndarray, nd: int, y: np.ndarray) -> None:
     """Add the output disturbances active at time t to the measurements ``y`` (000's Simulink
     model adds its impulse and sine to the measured angle)."""
     for j in range(nd):

@@ -10,12 +10,19 @@ import math
 import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 
 from .. import layout as L
 from ..errors import ParameterError, PendulabError, unknown
+
+if TYPE_CHECKING:
+    import pandas as pd
+    from matplotlib.figure import Figure
+
+    from ..controllers import Controller
+    from ..plants.base import Plant
 
 __all__ = [
     "Actuator",
@@ -316,7 +323,7 @@ class RunSettings:
             raise ParameterError(f"run.duration ({self.duration}) must be >= run.dt ({self.dt})")
 
 
-    def resolved(self, plant, controller=None) -> RunSettings:
+    def resolved(self, plant: Plant, controller: Controller | None = None) -> RunSettings:
         """These settings with ``angle`` / ``angle_ref`` filled in from the plant (and the
         controller's set point), as :func:`simulate` uses them."""
         import dataclasses
@@ -377,14 +384,14 @@ class SimResult:
     name: str = ""
     angle_ref: float = 0.0
 
-    def plot(self, ax=None, *, title: str | None = None):
+    def plot(self, ax: Any = None, *, title: str | None = None) -> Figure:
         """Angle, other states (one quantity per axis, with units), control and phase portrait;
         returns the ``matplotlib.figure.Figure`` (drawn into ``ax``'s figure when given)."""
         from .outputs import plot_run
 
         return plot_run(self, ax=ax, title=self.name if title is None else title)
 
-    def to_pandas(self):
+    def to_pandas(self) -> pd.DataFrame:
         """The trajectory as a ``pandas.DataFrame`` (columns ``t``, states, ``<state>_meas``,
         ``<input>_cmd``, ``<input>``, ``mode``)."""
         import pandas as pd
@@ -493,8 +500,8 @@ class Packed:
 
 
 def pack(
-    plant, controller, run: RunSettings, actuator: Actuator, sensors: Sequence[Sensor],
-    disturbances: Sequence[Disturbance],
+    plant: Plant, controller: Controller | None, run: RunSettings, actuator: Actuator,
+    sensors: Sequence[Sensor], disturbances: Sequence[Disturbance],
 ) -> Packed:
     """Translate configuration objects into the kernel's arrays (names resolved)."""
     names = plant.state_names
@@ -603,7 +610,7 @@ def pack(
     return Packed(cfg, smode, spar, dist, ckind, cpar, cst)
 
 
-def _check_rate(plant, run: RunSettings) -> None:
+def _check_rate(plant: Plant, run: RunSettings) -> None:
     """Warn when the control period breaks the sample-time rule for the plant's unstable pole
     (:func:`pendulab.analysis.sampling.warn_sample_time` on the default linearization)."""
     A = getattr(plant, "_pendulab_A_default", None)
@@ -619,8 +626,8 @@ def _check_rate(plant, run: RunSettings) -> None:
         warn_sample_time(A, run.dt, stacklevel=4)
 
 
-def _run_settings(run: RunSettings | None, controller, dt: float | None, duration: float | None
-                  ) -> RunSettings:
+def _run_settings(run: RunSettings | None, controller: Controller | None, dt: float | None,
+                  duration: float | None) -> RunSettings:
     if run is not None:
         if dt is not None or duration is not None:
             raise ParameterError("give either run=RunSettings(...) or dt/duration, not both")
@@ -633,9 +640,9 @@ def _run_settings(run: RunSettings | None, controller, dt: float | None, duratio
 
 
 def simulate(
-    plant,
-    controller,
-    x0: Sequence[float],
+    plant: Plant,
+    controller: Controller | None,
+    x0: Sequence[float] | np.ndarray,
     *,
     duration: float | None = None,
     dt: float | None = None,
@@ -722,16 +729,16 @@ def simulate(
     )
 
 
-def _units(plant, run: RunSettings, name: str) -> dict:
+def _units(plant: Plant, run: RunSettings, name: str) -> dict:
     return {"state_units": tuple(plant.signal(s).unit for s in plant.state_names),
             "input_unit": plant.signal(plant.input_names[0]).unit, "angle": str(run.angle),
             "name": name, "angle_ref": float(run.angle_ref or 0.0)}
 
 
 def simulate_reference(
-    plant,
-    controller,
-    x0: Sequence[float],
+    plant: Plant,
+    controller: Controller | None,
+    x0: Sequence[float] | np.ndarray,
     *,
     run: RunSettings | None = None,
     actuator: Actuator | None = None,
@@ -779,9 +786,9 @@ class Stepper:
     calls with :meth:`set_controller`; the plant state, sensor filters and held input carry on.
     """
 
-    def __init__(self, plant, controller, x0, *, run: RunSettings | None = None,
-                 actuator: Actuator | None = None, sensors: Sequence[Sensor] = (),
-                 disturbances: Sequence[Disturbance] = ()) -> None:
+    def __init__(self, plant: Plant, controller: Controller | None, x0: Sequence[float] | np.ndarray,
+                 *, run: RunSettings | None = None, actuator: Actuator | None = None,
+                 sensors: Sequence[Sensor] = (), disturbances: Sequence[Disturbance] = ()) -> None:
         from .._jit import require_numba
 
         require_numba("the real-time loop")
@@ -812,7 +819,7 @@ class Stepper:
         self.stopped = False
         self._k.init(self.x, self._pk.cfg, self.hold, self.metrics)
 
-    def set_controller(self, controller) -> None:
+    def set_controller(self, controller: Controller | None) -> None:
         """Replace the controller parameters (same kind keeps its internal state)."""
         pk = pack(self.plant, controller, self.run, self.actuator, self.sensors, self.disturbances)
         if pk.ckind != self._pk.ckind or pk.cst.size != self.cst.size:

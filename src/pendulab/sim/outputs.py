@@ -3,19 +3,25 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from ..errors import OutputExistsError
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
+    from .engine import SimResult
+    from .scenario import Scenario
 
 __all__ = ["write_outputs", "plot_run"]
 
 
-def _unit(result, i: int) -> str:
+def _unit(result: SimResult, i: int) -> str:
     units = getattr(result, "state_units", ()) or ()
     return units[i] if i < len(units) else ""
 
 
-def plot_run(result, ax: Any = None, *, title: str = ""):
+def plot_run(result: SimResult, ax: Any = None, *, title: str = "") -> Figure:
     """The figure of a run; returns the ``matplotlib.figure.Figure``.
 
     With ``ax=None``: the pendulum angle (true and measured/estimated), the other states grouped
@@ -31,7 +37,7 @@ def plot_run(result, ax: Any = None, *, title: str = ""):
     ri = names.index(rate) if rate in names else None
     au = _unit(result, ai) or "rad"
 
-    def angle_panel(a) -> None:
+    def angle_panel(a: Any) -> None:
         a.plot(result.t, result.x[:, ai], label=f"{angle} (true)")
         a.plot(result.t, result.y[:, ai], lw=0.8, alpha=0.8, label=f"{angle} (measured/estimated)")
         a.set_ylabel(f"{angle} [{au}]")
@@ -94,7 +100,7 @@ def plot_run(result, ax: Any = None, *, title: str = ""):
     return fig
 
 
-def write_outputs(sc, result, out: Path, *, force: bool = False) -> dict[str, str]:
+def write_outputs(sc: Scenario, result: SimResult, out: Path, *, force: bool = False) -> dict[str, str]:
     """Write CSV / Parquet / PNG for one run into *out*; returns name -> path.
 
     Raises

@@ -42,7 +42,7 @@ import math
 import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -57,6 +57,12 @@ from .engine import (
     RunSettings,
     Stepper,
 )
+
+if TYPE_CHECKING:
+    from ..controllers import PID, Controller
+    from ..design.statefeedback import StateFeedbackDesign
+    from ..plants.base import Plant
+    from .engine import SimResult
 
 __all__ = ["Scenario", "load_scenario", "parse_scenario", "apply_overrides"]
 
@@ -126,7 +132,7 @@ class Scenario:
     #: equilibrium the controller was designed about (None: the plant's default)
     at: str | None = None
 
-    def simulate(self):
+    def simulate(self) -> SimResult:
         """One run of this scenario (compiled engine)."""
         from .engine import simulate
 
@@ -190,7 +196,7 @@ def load_scenario(path: str | Path, overrides: list[str] | dict | None = None) -
     return parse_scenario(apply_overrides(data, overrides))
 
 
-def _plant(data: dict):
+def _plant(data: dict) -> Plant:
     from ..plants.registry import get_plant
 
     t = data.get("plant")
@@ -211,7 +217,7 @@ def _plant(data: dict):
 _SF_TYPES = ("state-feedback", "lqr", "dlqr", "place")
 
 
-def _design_state_feedback(where: str, c: dict, plant, dt: float):
+def _design_state_feedback(where: str, c: dict, plant: Plant, dt: float) -> StateFeedbackDesign:
     """The design result of a ``state-feedback | lqr | dlqr | place`` table (pendulab.design).
 
     ``lqr`` and ``place`` are continuous-time designs on the linear model (the gain is then run
@@ -260,7 +266,7 @@ def _design_state_feedback(where: str, c: dict, plant, dt: float):
         raise ScenarioError(f"{where.rstrip('.')}: {exc}") from None
 
 
-def _design_info(d, plant, at) -> dict[str, Any]:
+def _design_info(d: StateFeedbackDesign, plant: Plant, at: str | None) -> dict[str, Any]:
     """What the scenario's design did (for reports and ``simulate --json``)."""
     A, B = plant.linear_matrices(at)[:2]
     K = np.atleast_2d(d.K)
@@ -273,7 +279,7 @@ def _design_info(d, plant, at) -> dict[str, Any]:
     return info
 
 
-def _pid(c: dict, fw: tuple[str, ...], out: str, run: RunSettings, umax: float):
+def _pid(c: dict, fw: tuple[str, ...], out: str, run: RunSettings, umax: float) -> PID:
     from .. import controllers as C
 
     return C.PID(
@@ -287,7 +293,9 @@ def _pid(c: dict, fw: tuple[str, ...], out: str, run: RunSettings, umax: float):
     )
 
 
-def _controller(data: dict, plant, run: RunSettings, actuator: Actuator):
+def _controller(
+    data: dict, plant: Plant, run: RunSettings, actuator: Actuator
+) -> tuple[Controller | None, dict[str, Any]]:
     from .. import controllers as C
     from ..design.swingup import swingup
 
@@ -366,7 +374,7 @@ def _controller(data: dict, plant, run: RunSettings, actuator: Actuator):
     )
 
 
-def _sensors(data: dict, plant, run: RunSettings) -> tuple:
+def _sensors(data: dict, plant: Plant, run: RunSettings) -> tuple:
     out: list[Encoder | FDVelocity | Gyro | IMU] = []
     for i, s in enumerate(data.get("sensors", [])):
         w = f"sensors[{i}]."
