@@ -15,13 +15,20 @@ computation delay of ``run.delay`` -- those belong to the hardware.
 from __future__ import annotations
 
 import warnings
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Literal
+from typing import TYPE_CHECKING, Literal
 
 from ._c import CodegenError, c_identifier
 from ._filters import emit_filter
 from ._lit import FLOAT_TYPES
+
+if TYPE_CHECKING:
+    from ..controllers import Controller
+    from ..plants.base import Plant
+    from ..sim.engine import Actuator, Sensor
+    from ..sim.scenario import Scenario
 
 __all__ = ["generate", "generate_loop", "GeneratedCode", "CodegenError", "CodegenWarning",
            "emit_filter", "TARGETS", "FLOAT_TYPES"]
@@ -82,7 +89,7 @@ class GeneratedCode:
                 "files": sorted(self.files), "warnings": list(self.warnings), "checks": self.checks}
 
 
-def generate(scenario, *, target: Literal["c", "arduino-esp32"] = "c",
+def generate(scenario: Scenario, *, target: Literal["c", "arduino-esp32"] = "c",
              float_type: Literal["float32", "float64"] | None = None, tol: float = 0.05,
              hil: bool = False) -> GeneratedCode:
     """Generate the C code of a loaded scenario (:func:`pendulab.sim.scenario.load_scenario`).
@@ -108,7 +115,8 @@ def generate(scenario, *, target: Literal["c", "arduino-esp32"] = "c",
                          float_type=float_type, tol=tol, at=at, hil=hil)
 
 
-def generate_loop(*, name: str, plant, controller, dt: float, actuator=None, sensors=(),
+def generate_loop(*, name: str, plant: Plant, controller: Controller | None, dt: float,
+                  actuator: Actuator | None = None, sensors: Sequence[Sensor] = (),
                   description: str = "", target: str = "c", float_type: str | None = None,
                   tol: float = 0.05, at: str | None = None, hil: bool = False) -> GeneratedCode:
     """:func:`generate` from the parts (any :mod:`pendulab.controllers` object, e.g. an

@@ -11,9 +11,11 @@ the corresponding code of :mod:`pendulab.sim._engine` (``sense``, ``controller_s
 from __future__ import annotations
 
 import re
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 
 import numpy as np
+import numpy.typing as npt
 
 from .. import layout as L
 from ._filters import filter_steps
@@ -60,7 +62,7 @@ def check_spec(spec: LoopSpec) -> None:
         raise CodegenError(f"controller kind {spec.ckind}: no C translation")
 
 
-def _arr(vals, ft: str) -> str:
+def _arr(vals: npt.ArrayLike, ft: str) -> str:
     return "{" + ", ".join(lit(v, ft) for v in np.ravel(vals)) + "}"
 
 
@@ -200,7 +202,7 @@ def _inputs(spec: LoopSpec) -> list[tuple[str, str, str]]:
     return out
 
 
-def _decl(fields) -> str:
+def _decl(fields: Iterable[tuple[str, str, str]]) -> str:
     return "".join(f"    {t} {d};  /* {doc} */\n" for t, d, doc in fields)
 
 

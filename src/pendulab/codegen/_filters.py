@@ -15,7 +15,10 @@ A stand-alone filter becomes ``<name>_state``, ``<name>_reset(s)`` and
 # ruff: noqa: E501  (C templates: lines are as long as the C they emit)
 from __future__ import annotations
 
+from collections.abc import Collection
+
 import numpy as np
+import numpy.typing as npt
 
 from .. import layout as L
 from ._lit import CodegenError, c_identifier, ctype, fn, lit
@@ -26,7 +29,7 @@ __all__ = ["emit_filter", "filter_steps", "FILTER_STEPS"]
 FILTER_STEPS: tuple[str, ...] = ("complementary_step", "lowpass_step", "fd_velocity_step", "accel_angle")
 
 
-def filter_steps(prefix: str, ft: str, kinds) -> str:
+def filter_steps(prefix: str, ft: str, kinds: Collection[str]) -> str:
     """``static`` C definitions ``<prefix>_<kind>(...)`` of the filter steps in ``kinds``.
 
     Each one restates the Python kernel of the same name in
@@ -108,7 +111,7 @@ static {R} {prefix}_accel_angle({R} f_forward, {R} f_up)
     return "".join(out)
 
 
-def _arr(a, ft: str) -> str:
+def _arr(a: npt.ArrayLike, ft: str) -> str:
     a = np.asarray(a, dtype=float)
     if a.ndim == 2:
         return "{" + ", ".join(_arr(r, ft) for r in a) + "}"
@@ -157,7 +160,7 @@ void {name}_update({name}_state *s, const {R} *in, {R} *out)
     return {f"{name}.h": h, f"{name}.c": c}
 
 
-def emit_filter(obj, name: str, *, float_type: str = "float64") -> dict[str, str]:
+def emit_filter(obj: object, name: str, *, float_type: str = "float64") -> dict[str, str]:
     """C files (``{file: text}``) for one estimation filter object.
 
     Supported: :class:`~pendulab.estimation.ComplementaryFilter`,
@@ -175,7 +178,7 @@ def emit_filter(obj, name: str, *, float_type: str = "float64") -> dict[str, str
     one, zero = lit(1.0, ft), lit(0.0, ft)
     st_field = f"    {R} st[{L.SST_SIZE}];  /* memory, slots as pendulab.layout */\n"
 
-    def start(slot: str, value) -> str:
+    def start(slot: str, value: float | None) -> str:
         if value is None:
             return ""
         return (f"    s->st[{nm.upper()}_{slot}] = {lit(value, ft)};\n"
@@ -209,7 +212,8 @@ def emit_filter(obj, name: str, *, float_type: str = "float64") -> dict[str, str
                   f"static const {R} H[{n}] = {_arr(np.ravel(obj.H), ft)};\n"
                   f"static const {R} Q[{n}][{n}] = {_arr(obj.Q, ft)};\n"
                   f"static const {R} Rm = {lit(obj.R[0, 0], ft)};\n"
-                  + (f"static const {R} B[{n}][{p}] = {_arr(obj.B, ft)};\n" if p else ""))
+                  + (f"static const {R} B[{n}][{p}] = {_arr(obj.B, ft)};\n"  # type: ignore[arg-type]  # p > 0: B is set
+                     if p else ""))
         reset = (f"    {{\n        static const {R} x0[{n}] = {_arr(obj._x0, ft)};\n"
                  f"        static const {R} P0[{n}][{n}] = {_arr(obj._P0, ft)};\n"
                  f"        memcpy(s->x, x0, sizeof(x0));\n        memcpy(s->P, P0, sizeof(P0));\n    }}\n")
@@ -280,7 +284,8 @@ def emit_filter(obj, name: str, *, float_type: str = "float64") -> dict[str, str
         consts = (f"static const {R} F[{n}][{n}] = {_arr(obj.F, ft)};\n"
                   f"static const {R} H[{m}][{n}] = {_arr(obj.H, ft)};\n"
                   f"static const {R} K[{n}][{m}] = {_arr(obj.K, ft)};\n"
-                  + (f"static const {R} B[{n}][{p}] = {_arr(obj.B, ft)};\n" if p else ""))
+                  + (f"static const {R} B[{n}][{p}] = {_arr(obj.B, ft)};\n"  # type: ignore[arg-type]  # p > 0: B is set
+                     if p else ""))
         reset = (f"    {{\n        static const {R} x0[{n}] = {_arr(obj._x0, ft)};\n"
                  f"        memcpy(s->x, x0, sizeof(x0));\n    }}\n")
         bu = f"        for (l = 0; l < {p}; ++l) acc += B[i][l] * in[{m} + l];\n" if p else ""

@@ -45,6 +45,7 @@ from __future__ import annotations
 
 import math
 import struct
+from collections.abc import Sequence
 
 import numpy as np
 
@@ -128,7 +129,7 @@ def input_layout(spec: LoopSpec) -> list[tuple[str, str, str]]:
     return [(d, "i32" if t == "long" else "f32", doc) for t, d, doc in _inputs(spec)]
 
 
-def encode_sensor(layout, values, seq: int) -> bytes:
+def encode_sensor(layout: Sequence[tuple[str, str, str]], values: Sequence[float], seq: int) -> bytes:
     """A SENSOR frame of ``values`` (one per layout field)."""
     parts = []
     for (_, kind, _), v in zip(layout, values, strict=True):
@@ -155,7 +156,7 @@ def decode_hello(payload: bytes) -> dict:
     return {"version": ver, "n_inputs": nin, "n_states": nst, "dt": dt_us * 1e-6}
 
 
-def raw_inputs(spec: LoopSpec, x, xdot) -> list[float]:
+def raw_inputs(spec: LoopSpec, x: np.ndarray, xdot: np.ndarray) -> list[float]:
     """The raw sensor readings of state ``x`` (derivative ``xdot``) in the SENSOR order.
 
     The sensor models of :func:`pendulab.sim._engine.sense` before any filtering, without

@@ -4,9 +4,11 @@ from __future__ import annotations
 
 import math
 import re
+from collections.abc import Callable
 from typing import Literal
 
 import numpy as np
+import numpy.typing as npt
 
 from ..errors import PendulabError
 
@@ -50,14 +52,14 @@ def ctype(ft: str) -> str:
     return "float" if ft == "float32" else "double"
 
 
-def rounder(ft: str):
+def rounder(ft: str) -> Callable[[npt.ArrayLike], np.ndarray]:
     """A function rounding coefficients as the generated code stores them."""
     if ft == "float32":
         return lambda a: np.asarray(a, dtype=float).astype(np.float32).astype(float)
     return lambda a: np.asarray(a, dtype=float)
 
 
-def round_sig(a, digits: int = 4) -> np.ndarray:
+def round_sig(a: npt.ArrayLike, digits: int = 4) -> np.ndarray:
     """Round every entry to ``digits`` significant digits (as a printed table does)."""
     arr = np.asarray(a, dtype=float)
     return np.vectorize(lambda x: float(f"{x:.{digits}g}"), otypes=[float])(arr) if arr.size else arr
