@@ -7,11 +7,16 @@ import json
 import math
 import re
 import sys
-from typing import Any
+from typing import TYPE_CHECKING, Any, TypeAlias
 
 #: a token that starts like a negative number is a value, never an option: ``--poles -1,-2``,
 #: ``--aux-poles -0.5,-0.2``, ``--Q -1,1,1,1``, ``--num -1,2``, ``--fix-ki -0.1``, ``-3+2j``
 _NEGATIVE_VALUE = re.compile(r"^-\.?\d")
+
+if TYPE_CHECKING:
+    from collections.abc import Iterable
+
+    from ..plants.base import Plant
 
 
 class Parser(argparse.ArgumentParser):
@@ -24,6 +29,10 @@ class Parser(argparse.ArgumentParser):
     def __init__(self, *args: Any, **kwargs: Any) -> None:
         super().__init__(*args, **kwargs)
         self._negative_number_matcher = _NEGATIVE_VALUE
+
+
+#: what each command's ``register(sub)`` receives: ``Parser.add_subparsers()``
+Subparsers: TypeAlias = "argparse._SubParsersAction[Parser]"
 
 
 def add_plant_args(parser: argparse.ArgumentParser, *, positional: bool = True) -> None:
@@ -84,14 +93,14 @@ def parse_overrides(items: list[str]) -> dict[str, float]:
     return out
 
 
-def plant_from_args(args: argparse.Namespace):
+def plant_from_args(args: argparse.Namespace) -> Plant:
     """Build the plant named by ``args.plant`` / ``--preset`` / ``--set``."""
     from ..plants.registry import get_plant
 
     return get_plant(args.plant, preset=args.preset, overrides=parse_overrides(args.overrides))
 
 
-def complex_pairs(values) -> list[list[float]]:
+def complex_pairs(values: Iterable[complex]) -> list[list[float]]:
     """Complex numbers as JSON-friendly ``[re, im]`` pairs (tiny parts rounded to 0)."""
     out = []
     for v in values:

@@ -8,9 +8,12 @@ from __future__ import annotations
 
 import argparse
 import json
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from ._common import add_plant_args, complex_pairs, emit_json
+
+if TYPE_CHECKING:
+    import numpy as np
 
 EPILOG = """\
 examples:
@@ -88,7 +91,7 @@ def parse_complex_list(text: str, name: str) -> list[complex]:
     return out
 
 
-def parse_matrix(text: str, name: str, size: int | None = None):
+def parse_matrix(text: str, name: str, size: int | None = None) -> np.ndarray:
     """``"1,0,1,0"`` (the diagonal) or a JSON matrix ``"[[1,0],[0,2]]"`` → ndarray."""
     import numpy as np
 

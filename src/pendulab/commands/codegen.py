@@ -3,11 +3,15 @@
 from __future__ import annotations
 
 import argparse
+from typing import TYPE_CHECKING
 
 from ._common import add_scenario_set
 
+if TYPE_CHECKING:
+    from ._common import Subparsers
 
-def register(sub) -> None:
+
+def register(sub: Subparsers) -> None:
     p = sub.add_parser(
         "codegen",
         help="generate dependency-free C99 (or an ESP32 sketch) for a scenario's controller",

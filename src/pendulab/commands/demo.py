@@ -5,6 +5,10 @@ from __future__ import annotations
 
 import argparse
 from pathlib import Path
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from ._common import Subparsers
 
 #: closed-loop scenarios per preset (files under examples/): the seed's controller replayed as
 #: printed and the corrected design (pendulab.report.replay.PAIRS), plus extra examples
@@ -21,7 +25,7 @@ def demo_scenarios(preset: str, seed_file: str) -> tuple[str, ...]:
     return (*PAIRS.get(seed_file[:3], ()), *EXTRA_SCENARIOS.get(preset, ()))
 
 
-def register(sub) -> None:
+def register(sub: Subparsers) -> None:
     p = sub.add_parser(
         "demo",
         help="run the whole lab on every preset and compare with the seed documents",

@@ -9,6 +9,7 @@ subcommand.  The computation is the library's: :mod:`pendulab.design` and
 from __future__ import annotations
 
 import argparse
+from collections.abc import Iterable
 from typing import Any
 
 from ._common import Parser, complex_pairs, emit_json
@@ -51,7 +52,9 @@ _HELP = {
 class DesignParser(Parser):
     """The ``design`` parser: ``--method KIND`` is rewritten to the ``KIND`` subcommand."""
 
-    def parse_known_args(self, args=None, namespace=None):  # noqa: ANN001, ANN201 - argparse's API
+    def parse_known_args(  # argparse's API: namespace and result are whatever namespace type is given
+        self, args: Iterable[str] | None = None, namespace: Any = None
+    ) -> tuple[Any, list[str]]:
         args = list(args) if args is not None else []
         for i, a in enumerate(args):
             if a == "--method" and i + 1 < len(args):

@@ -3,8 +3,14 @@
 from __future__ import annotations
 
 import argparse
+from typing import TYPE_CHECKING
 
 from ._records import add_csv_args
+
+if TYPE_CHECKING:
+    import numpy as np
+
+    from ._common import Subparsers
 
 EPILOG = """\
 examples:
@@ -22,7 +28,7 @@ RMS errors to the report.  Units as logged: --gyro-unit rad/s, deg/s or counts (
 """
 
 
-def register(sub) -> None:
+def register(sub: Subparsers) -> None:
     p = sub.add_parser(
         "estimate",
         help="fuse accelerometer and gyro into an angle (complementary or Kalman filter)",
@@ -61,7 +67,7 @@ def register(sub) -> None:
         k.set_defaults(run=run, kind=kind)
 
 
-def _read_imu(args: argparse.Namespace):
+def _read_imu(args: argparse.Namespace) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray | None]:
     """(t s, gyro rad/s, accelerometer angle rad, true angle or None) from the CSV."""
     from ..estimation import inclination_three_axis
     from ..records import (

@@ -3,6 +3,10 @@
 from __future__ import annotations
 
 import argparse
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from ._common import Subparsers
 
 EPILOG = """\
 examples:
@@ -18,7 +22,7 @@ The frame protocol (sensor readings out, command in) is documented in pendulab.c
 """
 
 
-def register(sub) -> None:
+def register(sub: Subparsers) -> None:
     p = sub.add_parser(
         "hil",
         help="hardware-in-the-loop: simulate the plant in real time against a device on a serial port",

@@ -7,9 +7,15 @@ error, not silently ignored).
 from __future__ import annotations
 
 import argparse
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Any, Literal
 
 from ._records import add_csv_args
+
+if TYPE_CHECKING:
+    import numpy as np
+
+    from ..identify.friction import FrictionIdentifier
+    from ._common import Subparsers
 
 EPILOG = """\
 examples:
@@ -24,7 +30,7 @@ examples:
 KINDS = ("motor", "decay", "step", "arx", "friction")
 
 
-def _sub(kinds, name: str, help: str, description: str, epilog: str) -> argparse.ArgumentParser:
+def _sub(kinds: Subparsers, name: str, help: str, description: str, epilog: str) -> argparse.ArgumentParser:
     p = kinds.add_parser(name, help=help, description=description, epilog=epilog,
                          formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--json", action="store_true", help="machine-readable output")
@@ -32,7 +38,7 @@ def _sub(kinds, name: str, help: str, description: str, epilog: str) -> argparse
     return p
 
 
-def register(sub) -> None:
+def register(sub: Subparsers) -> None:
     p = sub.add_parser(
         "identify",
         help="identify a model or parameters from measured data (CSV)",
@@ -120,7 +126,7 @@ def register(sub) -> None:
     f.add_argument("--plot", metavar="DIR", help="write measured vs fitted angle and residual PNGs to DIR")
 
 
-def _need(args, *names: str) -> None:
+def _need(args: argparse.Namespace, *names: str) -> None:
     from ..errors import ParameterError
 
     missing = [n for n in names if getattr(args, n.replace("-", "_")) is None]
@@ -128,7 +134,9 @@ def _need(args, *names: str) -> None:
         raise ParameterError(f"identify {args.kind} needs " + ", ".join(f"--{n}" for n in missing))
 
 
-def _series(args, path: str, names: tuple[str, ...], optional: tuple[str, ...] = ()):
+def _series(
+    args: argparse.Namespace, path: str, names: tuple[str, ...], optional: tuple[str, ...] = ()
+) -> dict[str, np.ndarray]:
     """The named signals of one CSV, NaN policy applied, time in seconds."""
     from ..records import parse_column_map, read_csv, seconds
 
@@ -145,7 +153,7 @@ def identify_report(args: argparse.Namespace) -> dict:
             "friction": _friction}[args.kind](args)
 
 
-def _motor(args) -> dict:
+def _motor(args: argparse.Namespace) -> dict:
     from ..identify.motor import TABLE5_TESTS, DCMotorIdentifier, load_table5
     from ..identify.motor import table6_comparison as table6
     from ..records import parse_column_map, read_csv
@@ -172,7 +180,7 @@ def _motor(args) -> dict:
     return {"kind": "motor", "source": args.data, "results": ident.results()}
 
 
-def _second_order(args) -> dict:
+def _second_order(args: argparse.Namespace) -> dict:
     from ..identify.second_order import SecondOrderIdentifier
     from ..records import check_time
 
@@ -198,7 +206,7 @@ def _second_order(args) -> dict:
     return out
 
 
-def _arx(args) -> dict:
+def _arx(args: argparse.Namespace) -> dict:
     from ..errors import ParameterError, PendulabError
     from ..identify.arx import select_order
     from ..records import check_time
@@ -226,7 +234,7 @@ def _arx(args) -> dict:
     return out
 
 
-def _friction(args) -> dict:
+def _friction(args: argparse.Namespace) -> dict:
     from ..identify.friction import FrictionIdentifier, SwingRecord
 
     def record(path: str) -> SwingRecord:
@@ -254,7 +262,7 @@ def _friction(args) -> dict:
     return out
 
 
-def _plots(ident, outdir: str) -> list[str]:
+def _plots(ident: FrictionIdentifier, outdir: str) -> list[str]:
     from pathlib import Path
 
     out = Path(outdir)
@@ -294,7 +302,7 @@ def _print(rep: dict) -> None:
             print(f"{key} = {_fmt(val)}")
 
 
-def _fmt(v, digits: int = 6) -> str:
+def _fmt(v: object, digits: int = 6) -> str:
     if isinstance(v, float):
         return f"{v:.{digits}g}"
     if isinstance(v, list | tuple) and v and all(isinstance(x, float) for x in v):

@@ -3,11 +3,20 @@
 from __future__ import annotations
 
 import argparse
+from typing import TYPE_CHECKING
 
 from ._common import add_plant_args
 
+if TYPE_CHECKING:
+    from collections.abc import Sequence
 
-def register(sub) -> None:
+    import numpy as np
+
+    from ..plants.base import Plant
+    from ._common import Subparsers
+
+
+def register(sub: Subparsers) -> None:
     p = sub.add_parser(
         "linearize",
         help="exact linear model about an equilibrium",
@@ -28,7 +37,7 @@ def register(sub) -> None:
     p.set_defaults(run=run)
 
 
-def linear_report(plant, *, at: str | None, input: str | None) -> dict:
+def linear_report(plant: Plant, *, at: str | None, input: str | None) -> dict:
     """Everything ``linearize`` prints, as plain data (library calls behind the command).
 
     numpy only: python-control (about a second to import) is not needed for these numbers.
@@ -75,7 +84,7 @@ def linear_report(plant, *, at: str | None, input: str | None) -> dict:
     }
 
 
-def _fmt_poly(c) -> str:
+def _fmt_poly(c: Sequence[float] | np.ndarray) -> str:
     n = len(c) - 1
     terms = []
     for i, v in enumerate(c):

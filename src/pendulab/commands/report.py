@@ -3,9 +3,13 @@
 from __future__ import annotations
 
 import argparse
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from ._common import Subparsers
 
 
-def register(sub) -> None:
+def register(sub: Subparsers) -> None:
     """Add the ``report`` subcommand."""
     p = sub.add_parser(
         "report",

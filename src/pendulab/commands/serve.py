@@ -4,6 +4,11 @@ from __future__ import annotations
 
 import argparse
 import sys
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from ..live.server import ServeOptions
+    from ._common import Subparsers
 
 EPILOG = """\
 examples:
@@ -80,7 +85,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                    help="dashboard updates per second (default 25)")
 
 
-def register(sub) -> None:
+def register(sub: Subparsers) -> None:
     p = sub.add_parser(
         "serve",
         help="run a scenario in real time behind Modbus TCP/RTU and a browser dashboard",
@@ -94,7 +99,7 @@ def register(sub) -> None:
     p.set_defaults(run=run)
 
 
-def options(args: argparse.Namespace):
+def options(args: argparse.Namespace) -> ServeOptions:
     """The typed :class:`~pendulab.live.server.ServeOptions` of parsed arguments."""
     from ..live.server import RtuPort, ServeOptions, parse_address
 

@@ -3,11 +3,16 @@
 from __future__ import annotations
 
 import argparse
+from typing import TYPE_CHECKING
 
 from ._common import add_plant_args
 
+if TYPE_CHECKING:
+    from ..plants.base import Plant
+    from ._common import Subparsers
 
-def register(sub) -> None:
+
+def register(sub: Subparsers) -> None:
     p = sub.add_parser(
         "show",
         help="show a plant's parameters with units",
@@ -23,7 +28,7 @@ def register(sub) -> None:
     p.set_defaults(run=run)
 
 
-def describe(plant, preset_name: str | None) -> dict:
+def describe(plant: Plant, preset_name: str | None) -> dict:
     """Parameters, signals and preset provenance of *plant* as plain data."""
     from ..plants.registry import get_preset
 
