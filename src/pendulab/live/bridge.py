@@ -24,6 +24,7 @@ import math
 import re
 import threading
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 
 from ..errors import ParameterError, PendulabError
@@ -136,7 +137,9 @@ class SerialBridge:
         Called with the count of malformed records in each read.
     """
 
-    def __init__(self, port: str, baud: int, fmt: TelemetryFormat, on_rows, on_bad=None) -> None:
+    def __init__(self, port: str, baud: int, fmt: TelemetryFormat,
+                 on_rows: Callable[[list[dict[str, float]]], object],
+                 on_bad: Callable[[int], object] | None = None) -> None:
         try:
             import serial
         except ImportError:

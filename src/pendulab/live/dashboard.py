@@ -43,8 +43,10 @@ import ipaddress
 import json
 import math
 import secrets
+from collections.abc import Awaitable, Callable, Iterable
 from importlib import resources
-from typing import TYPE_CHECKING
+from types import ModuleType
+from typing import TYPE_CHECKING, Any
 
 from ..errors import PendulabError
 from .registers import WriteRefused
@@ -52,12 +54,14 @@ from .registers import WriteRefused
 if TYPE_CHECKING:
     from aiohttp import web as _web
 
+    from .loop import LiveLoop, TelemetrySource
+
 __all__ = ["Dashboard", "import_aiohttp", "host_allowed"]
 
 _CSRF_META = '<meta name="pendulab-csrf" content="{token}">'
 
 
-def import_aiohttp():
+def import_aiohttp() -> ModuleType:
     """Import aiohttp or say how to install it."""
     try:
         import aiohttp  # noqa: F401
@@ -68,7 +72,7 @@ def import_aiohttp():
     return web
 
 
-def _clean(obj):
+def _clean(obj: Any) -> Any:
     """JSON-safe: NaN/inf -> None."""
     if isinstance(obj, float):
         return obj if math.isfinite(obj) else None
@@ -106,7 +110,7 @@ def _split_host(value: str) -> tuple[str, int | None] | None:
     return host.lower(), None
 
 
-def host_allowed(value: str, bound_host: str, bound_port: int, allowed_hosts=()) -> bool:
+def host_allowed(value: str, bound_host: str, bound_port: int, allowed_hosts: Iterable[str] = ()) -> bool:
     """Whether a ``Host`` header names the server bound at ``bound_host:bound_port``.
 
     IP literals must be the bound address (any address when bound to a wildcard, any loopback
@@ -155,8 +159,9 @@ class Dashboard:
         Host names accepted besides IP literals and ``localhost`` (see the module docstring).
     """
 
-    def __init__(self, source, host: str = "127.0.0.1", port: int = 8050, *, token: str | None = None,
-                 update_rate: float = 25.0, allowed_hosts=()) -> None:
+    def __init__(self, source: LiveLoop | TelemetrySource, host: str = "127.0.0.1", port: int = 8050, *,
+                 token: str | None = None, update_rate: float = 25.0,
+                 allowed_hosts: Iterable[str] = ()) -> None:
         self.web = import_aiohttp()
         self.source = source
         self.host = host
@@ -185,11 +190,11 @@ class Dashboard:
         nonce, sep, mac = token.partition(".")
         return bool(sep) and hmac.compare_digest(mac.encode(), self._mac(nonce).encode())
 
-    def _deny(self, status: int, why: str):
+    def _deny(self, status: int, why: str) -> _web.Response:
         self.refused[why] = self.refused.get(why, 0) + 1
         return self.web.json_response({"ok": False, "error": why}, status=status)
 
-    def _check_origin(self, request):
+    def _check_origin(self, request: _web.Request) -> _web.Response | None:
         """None when the request's Origin (if any) is this server; else a 403 response."""
         origin = request.headers.get("Origin")
         if origin is None:
@@ -198,7 +203,7 @@ class Dashboard:
             return self._deny(403, f"cross-origin request refused (Origin {origin})")
         return None
 
-    def _check_write(self, request, given_csrf: str, given_token: str):
+    def _check_write(self, request: _web.Request, given_csrf: str, given_token: str) -> _web.Response | None:
         """Origin, CSRF and (when set) write-token checks of a state-changing request."""
         bad = self._check_origin(request)
         if bad is not None:
@@ -210,12 +215,14 @@ class Dashboard:
         return None
 
     # -------------------------------------------------------------- app
-    def app(self):
+    def app(self) -> _web.Application:
         """The aiohttp application."""
         web = self.web
 
         @web.middleware
-        async def hosts(request, handler):
+        async def hosts(request: _web.Request,
+                        handler: Callable[[_web.Request], Awaitable[_web.StreamResponse]]
+                        ) -> _web.StreamResponse:
             if not host_allowed(request.headers.get("Host", ""), self.host, self.port, self.allowed_hosts):
                 return self._deny(403, "Host not allowed (DNS-rebinding protection)")
             resp = await handler(request)
@@ -237,7 +244,7 @@ class Dashboard:
         self._static_dir = static
         return app
 
-    async def _index(self, request):
+    async def _index(self, request: _web.Request) -> _web.Response:
         html = (self._static_dir / "index.html").read_text(encoding="utf-8")
         html = html.replace("<!--csrf-->", _CSRF_META.format(token=self.csrf_token()))
         return self.web.Response(text=html, content_type="text/html",
@@ -245,13 +252,13 @@ class Dashboard:
                                           "Content-Security-Policy": "default-src 'self'; "
                                           "connect-src 'self'; frame-ancestors 'none'"})
 
-    async def _favicon(self, request):
+    async def _favicon(self, request: _web.Request) -> _web.Response:
         return self.web.Response(status=204)
 
-    async def _static(self, request):
+    async def _static(self, request: _web.Request) -> _web.Response:
         return self._file(request.match_info["name"])
 
-    def _file(self, name: str):
+    def _file(self, name: str) -> _web.Response:
         web = self.web
         types = {".js": "application/javascript", ".css": "text/css", ".svg": "image/svg+xml"}
         ext = "." + name.rsplit(".", 1)[-1] if "." in name else ""
@@ -263,22 +270,22 @@ class Dashboard:
         return web.Response(body=f.read_bytes(), content_type=types[ext],
                             headers={"Cache-Control": "no-cache"})
 
-    async def _info(self, request):
+    async def _info(self, request: _web.Request) -> _web.Response:
         info = dict(self.source.info())
         info["token_required"] = self.token is not None
         info["update_rate"] = self.update_rate
         return self.web.json_response(_clean(info))
 
-    async def _state(self, request):
+    async def _state(self, request: _web.Request) -> _web.Response:
         return self.web.json_response(_clean(self.source.snapshot()))
 
     def _events_since(self, seq: int) -> list[dict]:
         return [e for e in getattr(self.source, "events", ()) if e["seq"] > seq]
 
-    async def _events(self, request):
+    async def _events(self, request: _web.Request) -> _web.Response:
         return self.web.json_response(_clean(self._events_since(0)))
 
-    async def _ws(self, request):
+    async def _ws(self, request: _web.Request) -> _web.StreamResponse:
         web = self.web
         q = request.query
         bad = self._check_write(request, q.get("csrf", ""), q.get("token", ""))
@@ -291,7 +298,7 @@ class Dashboard:
         period = 1.0 / self.update_rate
         seen = max(getattr(self.source, "audit_seq", 0) - 50, 0)
 
-        async def sender():
+        async def sender() -> None:
             nonlocal seen
             loop = asyncio.get_running_loop()
             nxt = loop.time()
@@ -320,8 +327,8 @@ class Dashboard:
             self._sockets.discard(ws)
         return ws
 
-    async def _body(self, request):
-        """The JSON object of a state-changing request, or an error response."""
+    async def _body(self, request: _web.Request) -> tuple[Any, _web.Response | None]:
+        """``(the JSON object, None)`` of a state-changing request, or ``(None, an error response)``."""
         bad = self._check_write(request, request.headers.get("X-CSRF-Token", ""),
                                 request.headers.get("X-Pendulab-Token", ""))
         if bad is not None:
@@ -338,18 +345,18 @@ class Dashboard:
         return body, None
 
     @staticmethod
-    def _peer(request) -> str:
+    def _peer(request: _web.Request) -> str:
         p = request.transport.get_extra_info("peername") if request.transport else None
         if not p:
             return "?"
         return f"[{p[0]}]:{p[1]}" if ":" in p[0] else f"{p[0]}:{p[1]}"
 
-    def _refused(self, exc: Exception):
+    def _refused(self, exc: Exception) -> _web.Response:
         snap = self.source.snapshot()
         return self.web.json_response(_clean({"ok": False, "error": str(exc), "gains": snap["gains"],
                                               "mode": snap["mode"]}), status=400)
 
-    async def _write(self, request):
+    async def _write(self, request: _web.Request) -> _web.Response:
         web = self.web
         body, bad = await self._body(request)
         if bad is not None:
@@ -363,7 +370,7 @@ class Dashboard:
             return self._refused(exc)
         return web.json_response(_clean({"ok": True, "state": self.source.snapshot()}))
 
-    async def _command(self, request):
+    async def _command(self, request: _web.Request) -> _web.Response:
         web = self.web
         body, bad = await self._body(request)
         if bad is not None:

@@ -21,11 +21,18 @@ import time
 import warnings
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
+import numpy.typing as npt
 
 from ..errors import ParameterError, PendulabError
+
+if TYPE_CHECKING:
+    import serial
+
+    from ..codegen._hil import FrameParser
+    from ..sim.scenario import Scenario
 
 __all__ = ["HILOptions", "HILResult", "HILError", "run_hil"]
 
@@ -73,7 +80,7 @@ class HILOptions:
             raise ParameterError(f"silence must be > 0 s, got {self.silence}")
 
 
-def _stats_ms(v) -> dict[str, float]:
+def _stats_ms(v: npt.ArrayLike) -> dict[str, float]:
     a = np.asarray(v, dtype=float) * 1e3
     if a.size == 0:
         return {"n": 0}
@@ -135,7 +142,7 @@ class HILResult:
         return out
 
 
-def _open(opts: HILOptions):
+def _open(opts: HILOptions) -> serial.SerialBase:
     try:
         import serial
     except ImportError:
@@ -146,7 +153,8 @@ def _open(opts: HILOptions):
         raise HILError(f"cannot open serial port {opts.port!r}: {exc}") from None
 
 
-def _read_frames(ser, parser, until: float, want: Callable[[int, int], bool]):
+def _read_frames(ser: serial.SerialBase, parser: FrameParser, until: float,
+                 want: Callable[[int, int], bool]) -> tuple[int, int, bytes] | None:
     """Read until a frame satisfying ``want(type, seq)`` arrives or the wall clock passes
     ``until``; returns it or None.  Port errors propagate (SerialException / OSError)."""
     import select
@@ -166,7 +174,8 @@ def _read_frames(ser, parser, until: float, want: Callable[[int, int], bool]):
             return None
 
 
-def run_hil(scenario, opts: HILOptions, *, progress: Callable[[str], None] | None = None) -> HILResult:
+def run_hil(scenario: Scenario, opts: HILOptions, *,
+            progress: Callable[[str], None] | None = None) -> HILResult:
     """Run ``scenario``'s plant in real time against the device on ``opts.port``.
 
     Raises

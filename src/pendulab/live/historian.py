@@ -31,12 +31,17 @@ import re
 import sqlite3
 import threading
 import time
+from collections.abc import Iterable, Sequence
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
+import numpy.typing as npt
 
 from ..errors import ParameterError, PendulabError
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 __all__ = ["Historian", "HistoryError", "read_history", "read_audit", "history_summary", "export_history"]
 
@@ -64,8 +69,8 @@ class Historian:
         Seconds between commits.
     """
 
-    def __init__(self, path, columns, *, rate: float | None = None, source_dt: float = 0.0,
-                 commit_interval: float = 0.5, name: str = "", source: str = "sim",
+    def __init__(self, path: str | Path, columns: Iterable[str], *, rate: float | None = None,
+                 source_dt: float = 0.0, commit_interval: float = 0.5, name: str = "", source: str = "sim",
                  meta: dict | None = None) -> None:
         self.path = Path(path)
         self.columns = list(columns)
@@ -116,7 +121,7 @@ class Historian:
         self._thread.start()
 
     # ---------------------------------------------------------------- producer side
-    def add(self, t, values: dict[str, Any]) -> None:
+    def add(self, t: npt.ArrayLike, values: dict[str, Any]) -> None:
         """Queue a block: ``t`` (N,) and one (N,) array per column (missing -> NULL)."""
         t = np.asarray(t, dtype=float)
         n = t.size
@@ -135,7 +140,8 @@ class Historian:
         self.rows_queued += idx.size
         self._q.put((time.time(), block))
 
-    def add_stepper_chunk(self, chunk: dict[str, np.ndarray], state_names, input_name: str) -> None:
+    def add_stepper_chunk(self, chunk: dict[str, np.ndarray], state_names: Sequence[str],
+                          input_name: str) -> None:
         """Queue a :meth:`Stepper.advance` log (states, ``<input>_cmd``, ``<input>``, ``mode``)."""
         vals: dict[str, Any] = {nm: chunk["x"][:, i] for i, nm in enumerate(state_names)}
         vals[f"{input_name}_cmd"] = chunk["u_cmd"]
@@ -214,7 +220,7 @@ _AUDIT_SQL = ("INSERT INTO audit (run, wall, t, source, peer, field, old, new, o
               "VALUES (?,?,?,?,?,?,?,?,?,?)")
 
 
-def _connect_ro(path) -> sqlite3.Connection:
+def _connect_ro(path: str | Path) -> sqlite3.Connection:
     p = Path(path)
     if not p.is_file():
         raise HistoryError(f"history file not found: {p}")
@@ -228,7 +234,7 @@ def _connect_ro(path) -> sqlite3.Connection:
     return con
 
 
-def history_summary(path) -> dict[str, Any]:
+def history_summary(path: str | Path) -> dict[str, Any]:
     """Runs in a history file with their sample counts and time ranges."""
     con = _connect_ro(path)
     try:
@@ -256,7 +262,7 @@ def _audit_count(con: sqlite3.Connection, run: int) -> int:
     return int(con.execute("SELECT COUNT(*) FROM audit WHERE run=?", (run,)).fetchone()[0])
 
 
-def read_audit(path, run: int | None = None) -> list[dict[str, Any]]:
+def read_audit(path: str | Path, run: int | None = None) -> list[dict[str, Any]]:
     """The audit trail (writes and refusals), oldest first; ``run=None``: every run."""
     con = _connect_ro(path)
     try:
@@ -277,7 +283,7 @@ def read_audit(path, run: int | None = None) -> list[dict[str, Any]]:
         con.close()
 
 
-def read_history(path, run: int | None = None):
+def read_history(path: str | Path, run: int | None = None) -> pd.DataFrame:
     """Samples as a ``pandas.DataFrame`` (columns ``run, t, wall`` and the run's signals).
 
     ``run=None`` reads every run (signals a run does not have are NaN).
@@ -303,7 +309,7 @@ def read_history(path, run: int | None = None):
         con.close()
 
 
-def export_history(path, out, run: int | None = None) -> dict[str, Any]:
+def export_history(path: str | Path, out: str | Path, run: int | None = None) -> dict[str, Any]:
     """Write a history (or one run) to ``out`` (.csv or .parquet); returns what was written."""
     out = Path(out)
     df = read_history(path, run)

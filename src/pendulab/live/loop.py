@@ -24,13 +24,18 @@ import dataclasses
 import math
 import time
 from collections import deque
-from collections.abc import Callable
-from typing import Any
+from collections.abc import Callable, Iterable
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
+import numpy.typing as npt
 
 from ..errors import ParameterError
 from .registers import COMMANDS, MODES, STATUS_BITS, RegisterMap, WriteRefused
+
+if TYPE_CHECKING:
+    from ..controllers import Controller
+    from ..sim.scenario import Scenario
 
 __all__ = ["LiveLoop", "TelemetrySource", "gain_fields", "HEARTBEAT_MODES"]
 
@@ -51,7 +56,7 @@ LIMITS: dict[str, Any] = {
 }
 
 
-def gain_fields(controller, n: int) -> dict[str, float]:
+def gain_fields(controller: Controller | None, n: int) -> dict[str, float]:
     """The operator-editable gains of ``controller`` with their current values
     (:meth:`pendulab.controllers.Controller.tunables`)."""
     if controller is None:
@@ -115,7 +120,7 @@ class LiveLoop(_Publisher):
     The watchdog is not armed until :meth:`arm` (the server calls it once every part listens).
     """
 
-    def __init__(self, scenario, *, realtime_factor: float = 1.0, tick: float = 0.01,
+    def __init__(self, scenario: Scenario, *, realtime_factor: float = 1.0, tick: float = 0.01,
                  read_only: bool = False, watchdog_timeout: float = 2.0, remote: bool = False,
                  push_amount: float = 0.5, max_catchup: float = 0.5,
                  stability_check: str = "sampled", register_map: str = "float",
@@ -168,7 +173,7 @@ class LiveLoop(_Publisher):
         self.overruns = 0
         self.max_lateness = 0.0
         self.writes_refused = 0
-        self._ad_bd = None
+        self._ad_bd: tuple[np.ndarray, np.ndarray] | None = None
         self._anchor = (clock(), self.stepper.k)
         self._closing = False
         self._last: dict[str, Any] = {"t": 0.0, "x": self.stepper.x.copy(), "y": self.stepper.x.copy(),
@@ -178,7 +183,7 @@ class LiveLoop(_Publisher):
         self.stepper.reset()
 
     # ------------------------------------------------------------------ controller
-    def _controller_for(self, gains: dict[str, float], mode: int):
+    def _controller_for(self, gains: dict[str, float], mode: int) -> Controller | None:
         """The controller object for ``gains`` in ``mode`` (None = actuator off)."""
         from ..controllers import SwingUpSupervisor
 
@@ -195,7 +200,7 @@ class LiveLoop(_Publisher):
         mode = 0 if self.tripped else self.mode
         self.stepper.set_controller(self._controller_for(self.gains, mode))
 
-    def _discrete_model(self):
+    def _discrete_model(self) -> tuple[np.ndarray, np.ndarray]:
         if self._ad_bd is None:
             from ..design.discretize import discretize
 
@@ -203,18 +208,18 @@ class LiveLoop(_Publisher):
             self._ad_bd = (np.asarray(d.A, dtype=float), np.asarray(d.B, dtype=float))
         return self._ad_bd
 
-    def closed_loop_radius(self, K) -> float:
+    def closed_loop_radius(self, K: npt.ArrayLike) -> float:
         """Spectral radius of ``Ad - Bd K`` (ZOH model at the control period); < 1 is stable."""
         Ad, Bd = self._discrete_model()
         return float(max(abs(np.linalg.eigvals(Ad - Bd @ np.asarray(K, float).reshape(1, -1)))))
 
-    def closed_loop_abscissa(self, K) -> float:
+    def closed_loop_abscissa(self, K: npt.ArrayLike) -> float:
         """Largest real part of ``eig(A - B K)`` (continuous linear model); < 0 is stable."""
         lin = self.plant.linearize()
         A, B = np.asarray(lin.A, float), np.asarray(lin.B, float)
         return float(max(np.linalg.eigvals(A - B @ np.asarray(K, float).reshape(1, -1)).real))
 
-    def stability_problem(self, K) -> str | None:
+    def stability_problem(self, K: npt.ArrayLike) -> str | None:
         """Why the gain set ``K`` fails :attr:`stability_check` (None if it passes)."""
         if self.stability_check == "sampled":
             rho = self.closed_loop_radius(K)
@@ -554,7 +559,7 @@ class TelemetrySource(_Publisher):
 
     read_only = True
 
-    def __init__(self, columns, *, name: str = "serial", angle: str = "theta") -> None:
+    def __init__(self, columns: Iterable[str], *, name: str = "serial", angle: str = "theta") -> None:
         super().__init__()
         self.name = name
         self.columns = tuple(columns)
@@ -578,7 +583,7 @@ class TelemetrySource(_Publisher):
         chunk["_named"] = True  # columns are named, not the Stepper's x matrix
         self._publish(chunk)
 
-    def write(self, changes, *, source: str = "api", peer: str = "") -> None:
+    def write(self, changes: dict[str, Any], *, source: str = "api", peer: str = "") -> None:
         """Always refused: the bridge only observes a device."""
         raise WriteRefused("the serial bridge is read-only (the device runs its own loop)")
 

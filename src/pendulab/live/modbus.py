@@ -44,7 +44,9 @@ import logging
 import struct
 import time
 from collections import Counter
+from collections.abc import Callable
 from dataclasses import dataclass
+from types import ModuleType
 from typing import TYPE_CHECKING, Any
 
 from ..errors import ParameterError, PendulabError
@@ -62,7 +64,7 @@ PARITIES = ("N", "E", "O")
 ILLEGAL_FUNCTION, ILLEGAL_ADDRESS, ILLEGAL_VALUE, DEVICE_FAILURE = 1, 2, 3, 4
 
 
-def import_pymodbus():
+def import_pymodbus() -> ModuleType:
     """Import pymodbus or say how to install it."""
     try:
         import pymodbus
@@ -137,7 +139,8 @@ class ModbusOptions:
 class BadFrameLog:
     """Count bad frames by reason and log them at a bounded rate (one line each)."""
 
-    def __init__(self, *, interval: float = 10.0, burst: int = 5, clock=time.monotonic) -> None:
+    def __init__(self, *, interval: float = 10.0, burst: int = 5,
+                 clock: Callable[[], float] = time.monotonic) -> None:
         self.interval = float(interval)
         self.burst = int(burst)
         self.clock = clock
@@ -350,7 +353,7 @@ class ModbusDevice:
 
 
 # ====================================================================== TCP
-def _peer(transport) -> str:
+def _peer(transport: asyncio.BaseTransport) -> str:
     p = transport.get_extra_info("peername")
     if not p:
         return "?"
@@ -367,7 +370,7 @@ class _TcpConnection(asyncio.Protocol):
         self.last = time.monotonic()
         self._timer: asyncio.TimerHandle | None = None
 
-    def connection_made(self, transport) -> None:  # type: ignore[override]
+    def connection_made(self, transport: asyncio.Transport) -> None:  # type: ignore[override]
         self.transport = transport
         self.peer = _peer(transport)
         fe = self.fe
@@ -394,7 +397,7 @@ class _TcpConnection(asyncio.Protocol):
                  self.fe.options.idle_timeout)
         self.transport.close()
 
-    def connection_lost(self, exc) -> None:
+    def connection_lost(self, exc: Exception | None) -> None:
         self.fe.connections.discard(self)
         if self._timer is not None:
             self._timer.cancel()
@@ -534,14 +537,14 @@ class _RtuProtocol(asyncio.Protocol):
     def __init__(self, fe: ModbusRtuFrontEnd) -> None:
         self.fe = fe
         self.buf = bytearray()
-        self.transport = None
+        self.transport: asyncio.Transport | None = None
         self._gap: asyncio.TimerHandle | None = None
         self._discard = False
 
-    def connection_made(self, transport) -> None:  # type: ignore[override]
+    def connection_made(self, transport: asyncio.Transport) -> None:  # type: ignore[override]
         self.transport = transport
 
-    def connection_lost(self, exc) -> None:
+    def connection_lost(self, exc: Exception | None) -> None:
         self.transport = None
         self.fe._lost(exc)
 
@@ -653,7 +656,7 @@ class ModbusRtuFrontEnd:
         await self._open()
         return self
 
-    def _lost(self, exc) -> None:
+    def _lost(self, exc: Exception | None) -> None:
         if self._closing:
             return
         self.up = False

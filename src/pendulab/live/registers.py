@@ -112,6 +112,7 @@ from __future__ import annotations
 
 import math
 import struct
+from collections.abc import Collection, Iterable, Sequence
 from dataclasses import dataclass
 from typing import Literal
 
@@ -168,7 +169,7 @@ def encode_f32(value: float, word_order: str = "ABCD") -> list[int]:
     return [hi, lo] if word_order == "ABCD" else [lo, hi]
 
 
-def decode_f32(regs, word_order: str = "ABCD") -> float:
+def decode_f32(regs: Sequence[int], word_order: str = "ABCD") -> float:
     """Inverse of :func:`encode_f32`."""
     a, b = int(regs[0]), int(regs[1])
     hi, lo = (a, b) if word_order == "ABCD" else (b, a)
@@ -246,7 +247,8 @@ class RegisterMap:
         Word order of the float32 pairs (float map only).
     """
 
-    def __init__(self, state_names, gains, *, layout: str = "float", word_order: str = "ABCD") -> None:
+    def __init__(self, state_names: Sequence[str], gains: Iterable[str], *, layout: str = "float",
+                 word_order: str = "ABCD") -> None:
         n = len(state_names)
         if layout not in LAYOUTS:
             raise ParameterError(f"layout must be one of {', '.join(LAYOUTS)}, got {layout!r}")
@@ -268,7 +270,7 @@ class RegisterMap:
                 self._at[x.address + w] = (x, w)
 
     @staticmethod
-    def _float_fields(state_names, gains) -> list[Field]:
+    def _float_fields(state_names: Sequence[str], gains: Collection[str]) -> list[Field]:
         n = len(state_names)
         f = [
             Field("t", 8, "f32", "R", "s"),
@@ -297,7 +299,7 @@ class RegisterMap:
         return f + _flags()
 
     @staticmethod
-    def _fields_001(state_names, gains) -> list[Field]:
+    def _fields_001(state_names: Sequence[str], gains: Collection[str]) -> list[Field]:
         n = len(state_names)
         f = [Field("watchdog_timeout", 8, "u16", "RW", "ms", scale=1e-3)]
         if "swing_gain" in gains:
@@ -326,7 +328,7 @@ class RegisterMap:
                 return a
         return None
 
-    def _regs(self, fld: Field, v) -> list[int]:
+    def _regs(self, fld: Field, v: float | None) -> list[int]:
         if fld.kind == "f32":
             return encode_f32(math.nan if v is None else float(v) / fld.scale, self.word_order)
         if fld.kind == "i16":
@@ -350,7 +352,7 @@ class RegisterMap:
             out.append(cache[fld.name][w])
         return out
 
-    def decode_write(self, address: int, regs) -> dict[str, float | int]:
+    def decode_write(self, address: int, regs: Iterable[int]) -> dict[str, float | int]:
         """Named values of a write of ``regs`` at ``address``.
 
         Raises

@@ -17,20 +17,25 @@ import math
 import secrets
 import signal
 import threading
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, TypeVar
 
 from ..errors import ParameterError
 
 if TYPE_CHECKING:
+    from ..sim.scenario import Scenario
     from .dashboard import Dashboard
     from .historian import Historian
+    from .loop import LiveLoop, TelemetrySource
     from .modbus import ModbusFrontEnd, ModbusOptions, ModbusRtuFrontEnd
 
 __all__ = ["LiveServer", "ServerThread", "ServeOptions", "RtuPort", "build_server", "parse_address",
            "is_loopback", "default_scenario", "load_live_scenario", "register_table", "check_bind",
            "check_token", "run_server", "MIN_TOKEN_LENGTH"]
+
+_T = TypeVar("_T")
 
 #: shortest write token accepted (``token``)
 MIN_TOKEN_LENGTH = 16
@@ -57,14 +62,14 @@ DEFAULT_SCENARIO: dict[str, Any] = {
 }
 
 
-def default_scenario(overrides: list[str] | dict | None = None):
+def default_scenario(overrides: list[str] | dict | None = None) -> Scenario:
     """The built-in 001 scenario (used when ``serve`` is given no file)."""
     from ..sim.scenario import apply_overrides, parse_scenario
 
     return parse_scenario(apply_overrides(DEFAULT_SCENARIO, overrides))
 
 
-def load_live_scenario(path: str | None, overrides: list[str] | None = None):
+def load_live_scenario(path: str | None, overrides: list[str] | None = None) -> Scenario:
     """A scenario from a TOML file, or the built-in one when ``path`` is None."""
     if path is None:
         return default_scenario(overrides)
@@ -117,7 +122,7 @@ def is_loopback(host: str) -> bool:
         return False
 
 
-def check_bind(*, modbus, http, allow_remote: bool) -> None:
+def check_bind(*, modbus: tuple[str, int] | None, http: tuple[str, int] | None, allow_remote: bool) -> None:
     """Refuse addresses beyond loopback unless ``allow_remote``."""
     for what, addr in (("modbus", modbus), ("http", http)):
         if addr is not None and not is_loopback(addr[0]) and not allow_remote:
@@ -199,9 +204,12 @@ class LiveServer:
         rebinding protection: any other ``Host`` header is refused).
     """
 
-    def __init__(self, source, *, modbus=("127.0.0.1", 5020), http=("127.0.0.1", 8050),
+    def __init__(self, source: LiveLoop | TelemetrySource, *,
+                 modbus: tuple[str, int] | None = ("127.0.0.1", 5020),
+                 http: tuple[str, int] | None = ("127.0.0.1", 8050),
                  rtu: RtuPort | None = None, modbus_options: ModbusOptions | None = None,
-                 historian=None, historian_rate: float | None = None, commit_interval: float = 0.5,
+                 historian: str | Path | None = None, historian_rate: float | None = None,
+                 commit_interval: float = 0.5,
                  allow_remote: bool = False, token: str | None = None, update_rate: float = 25.0,
                  allowed_hosts: tuple[str, ...] = (), meta: dict | None = None) -> None:
         check_bind(modbus=modbus, http=http, allow_remote=allow_remote)
@@ -295,7 +303,8 @@ class LiveServer:
         if self.historian is not None:
             self.historian.close()
 
-    async def serve_forever(self, *, banner=print, stop_event: asyncio.Event | None = None) -> None:
+    async def serve_forever(self, *, banner: Callable[[str], object] = print,
+                            stop_event: asyncio.Event | None = None) -> None:
         """Start, print the endpoints, run until SIGINT/SIGTERM (or ``stop_event``), stop."""
         ev = stop_event or asyncio.Event()
         loop = asyncio.get_running_loop()
@@ -337,7 +346,7 @@ class ServerThread:
         self._thread = threading.Thread(target=self._main, name="pendulab-live", daemon=True)
 
     def _main(self) -> None:
-        async def body():
+        async def body() -> None:
             self._loop = asyncio.get_running_loop()
             self._stop = asyncio.Event()
             try:
@@ -354,19 +363,19 @@ class ServerThread:
 
         asyncio.run(body())
 
-    def call(self, fn, *args):
+    def call(self, fn: Callable[..., _T], *args: Any) -> _T:
         """Run ``fn(*args)`` in the server's event loop and return its result."""
         import concurrent.futures
 
         fut: concurrent.futures.Future = concurrent.futures.Future()
 
-        def run():
+        def run() -> None:
             try:
                 fut.set_result(fn(*args))
             except BaseException as exc:  # noqa: BLE001 - handed to the caller
                 fut.set_exception(exc)
 
-        self._loop.call_soon_threadsafe(run)
+        self._loop.call_soon_threadsafe(run)  # type: ignore[union-attr]  # set by start(), before any call
         return fut.result(10.0)
 
     def start(self) -> ServerThread:
@@ -386,7 +395,7 @@ class ServerThread:
     def __enter__(self) -> ServerThread:
         return self.start()
 
-    def __exit__(self, *exc) -> None:
+    def __exit__(self, *exc: object) -> None:
         self.stop()
 
 
