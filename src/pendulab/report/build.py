@@ -17,12 +17,21 @@ from __future__ import annotations
 
 import re
 import time
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from ..errors import PendulabError
 from .html import esc, fmt, num_attr, page, png_figure, poly_mathml, table
+
+if TYPE_CHECKING:
+    import numpy as np
+
+    from ..plants.base import Plant
+    from ..plants.presets import Preset
+    from ..reproduction import Comparison
+    from .simulation import SimRun
 
 __all__ = ["REPORT_FILE", "Chapter", "Report", "make_report", "build_report", "check_target"]
 
@@ -84,7 +93,7 @@ class Report:
 
 
 # -- sections ---------------------------------------------------------------------------------
-def _system_section(seed: str, preset, plant) -> str:
+def _system_section(seed: str, preset: Preset, plant: Plant) -> str:
     cls = type(plant)
     sig_rows = []
     for kind, names in (("state", plant.state_names), ("input", plant.input_names)):
@@ -118,7 +127,7 @@ def _system_section(seed: str, preset, plant) -> str:
     )
 
 
-def _equations_section(seed: str, plant) -> str:
+def _equations_section(seed: str, plant: Plant) -> str:
     from .equations import equations_of_motion
 
     module = plant._form.module
@@ -139,13 +148,13 @@ def _equations_section(seed: str, plant) -> str:
     )
 
 
-def _matrix_table(M, rows: list[str], cols: list[str], caption: str) -> str:
+def _matrix_table(M: np.ndarray, rows: list[str], cols: list[str], caption: str) -> str:
     body = [[f"<strong>{esc(r)}</strong>"] + [f'<span class="num">{esc(fmt(float(v), 5))}</span>'
                                        for v in M[i]] for i, r in enumerate(rows)]
     return table([""] + [f"<code>{esc(c)}</code>" for c in cols], body, cls="matrix", caption=caption)
 
 
-def _linear_section(seed: str, plant) -> str:
+def _linear_section(seed: str, plant: Plant) -> str:
     import numpy as np
 
     from ..lti import tf_summary
@@ -188,7 +197,7 @@ _KIND_TAG = {"published": "", "derived": "derived from printed numbers",
              "check": "pendulab's own check", "input": "printed input, echoed"}
 
 
-def _source_html(r) -> str:
+def _source_html(r: Comparison) -> str:
     """Where the published value is printed, and the printed inputs the row uses."""
     if not r.where:
         return '<span class="muted">\u2014</span>'
@@ -200,7 +209,7 @@ def _source_html(r) -> str:
     return out
 
 
-def _row_html(r, with_id: bool) -> tuple[list[str], str]:
+def _row_html(r: Comparison, with_id: bool) -> tuple[list[str], str]:
     rel = f"{100 * r.rel_error:.3g} %" if r.rel_error is not None else "\u2014"
     tag = _KIND_TAG.get(r.kind, r.kind)
     cells = [
@@ -221,7 +230,7 @@ def _row_html(r, with_id: bool) -> tuple[list[str], str]:
     return cells, attrs
 
 
-def _comparison_table(rows, caption: str, *, with_ids: bool = True) -> str:
+def _comparison_table(rows: Sequence[Comparison], caption: str, *, with_ids: bool = True) -> str:
     built = [_row_html(r, with_ids) for r in rows]
     body = table(["item", "published", "pendulab", "rel. error", "verdict", "printed at",
                   "explanation"],
@@ -233,7 +242,7 @@ def _comparison_table(rows, caption: str, *, with_ids: bool = True) -> str:
     return body
 
 
-def _comparison_section(seed: str, rows) -> str:
+def _comparison_section(seed: str, rows: list[Comparison]) -> str:
     from ..reproduction import counts
 
     c = counts(rows)
@@ -268,7 +277,7 @@ def _figure_section(seed: str) -> str:
     return "".join(parts)
 
 
-def _replay_section(seed: str, runs) -> tuple[str, str]:
+def _replay_section(seed: str, runs: list[SimRun]) -> tuple[str, str]:
     """The as-printed replay (the lead's hook); returns (html, one-line outcome)."""
     from .replay import replay
 
@@ -317,7 +326,7 @@ def _pid_tune_table(seed: str) -> str:
             + html)
 
 
-def _design_section(seed: str, rows, runs) -> str:
+def _design_section(seed: str, rows: list[Comparison], runs: list[SimRun]) -> str:
     design_rows = [r for r in rows if _DESIGN.search(r.item)]
     parts = ['<h3>Designs, redone</h3>']
     if design_rows:
@@ -340,7 +349,7 @@ def _design_section(seed: str, rows, runs) -> str:
     return "".join(parts)
 
 
-def _simulation_section(seed: str, runs, examples: Path | None) -> str:
+def _simulation_section(seed: str, runs: list[SimRun], examples: Path | None) -> str:
     parts = ['<h3>Nonlinear closed loop with its non-idealities</h3>']
     if not runs:
         where = str(examples) if examples else "no examples directory found"
@@ -363,7 +372,7 @@ def _simulation_section(seed: str, runs, examples: Path | None) -> str:
     return "".join(parts)
 
 
-def _firmware_section(seed: str, runs) -> str:
+def _firmware_section(seed: str, runs: list[SimRun]) -> str:
     from .firmware import firmware_section
 
     return ('<h3>Firmware (generated code)</h3>'
@@ -374,7 +383,8 @@ def _part(seed: str, name: str, html: str) -> str:
     return f'<div class="part" id="seed-{seed}-{name}">{html}</div>'
 
 
-def _jobs(seed: str, examples: Path | None, sim_overrides: dict[str, list[str]] | None):
+def _jobs(seed: str, examples: Path | None,
+          sim_overrides: dict[str, list[str]] | None) -> list[tuple[Path, tuple[str, ...]]]:
     from ..reproduction import SEEDS
     from .simulation import scenarios_for
 
@@ -391,7 +401,8 @@ PART_TITLES = {
 
 
 def make_chapter(seed: str, *, examples: Path | None = None,
-                 sim_overrides: dict[str, list[str]] | None = None, runs=None) -> Chapter:
+                 sim_overrides: dict[str, list[str]] | None = None,
+                 runs: list[SimRun] | Callable[[], list[SimRun]] | None = None) -> Chapter:
     """Build one seed's chapter (see the module docstring for where each part comes from).
 
     *runs* are the seed's :class:`~pendulab.report.simulation.SimRun` if already simulated
@@ -491,8 +502,8 @@ def make_report(*, examples: Path | None = None,
         with ProcessPoolExecutor(max_workers=n, mp_context=ctx) as ex:
             futures = {s: ex.submit(run_scenarios, jobs[s]) for s in order}
 
-            def pending(seed):
-                def get():
+            def pending(seed: str) -> Callable[[], list[SimRun]]:
+                def get() -> list[SimRun]:
                     try:
                         return futures[seed].result()
                     except BrokenProcessPool:  # a worker died: simulate here instead
@@ -554,7 +565,7 @@ def _summary(chapters: list[Chapter]) -> str:
     )
 
 
-def _verdict_line(r) -> str:
+def _verdict_line(r: Comparison) -> str:
     pub, comp = fmt(r.published, 5), fmt(r.computed, 5)
     why = r.note.split("; ")[0] if r.note else ""
     if len(why) > 160:

@@ -10,7 +10,13 @@ from __future__ import annotations
 
 import importlib
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    import sympy as sp
+    from sympy.printing.mathml import MathMLPresentationPrinter
+
+    from ..plants._lagrange import LagrangianModel
 
 __all__ = ["EquationSet", "equations_of_motion", "find_model", "mathml"]
 
@@ -30,12 +36,12 @@ class EquationSet:
     params: list[str]
 
 
-def _printer(dotted: dict[str, tuple[str, str]]):
+def _printer(dotted: dict[str, tuple[str, str]]) -> MathMLPresentationPrinter:
     """A presentation-MathML printer that puts over-dots on velocities and accelerations."""
     from sympy.printing.mathml import MathMLPresentationPrinter
 
     class _Printer(MathMLPresentationPrinter):
-        def _print_Symbol(self, sym, style="plain"):
+        def _print_Symbol(self, sym: sp.Symbol, style: str = "plain") -> Any:  # a DOM element
             if sym.name in dotted:
                 # base letter + combining dot(s) in one <mi>: renders with any font (an
                 # accent <mover> needs a MATH-table font that headless browsers may lack)
@@ -52,7 +58,7 @@ def _printer(dotted: dict[str, tuple[str, str]]):
                 return mover
             return super()._print_Symbol(sym, style)
 
-        def _print_csign(self, e):  # Coulomb friction direction: print as sgn(v)
+        def _print_csign(self, e: sp.Expr) -> Any:  # Coulomb friction direction: print as sgn(v)
             import sympy as sp
 
             return self._print(sp.Function("sgn")(e.args[0]))
@@ -60,7 +66,7 @@ def _printer(dotted: dict[str, tuple[str, str]]):
     return _Printer({"mul_symbol": "dot"})
 
 
-def _symbol(name: str):
+def _symbol(name: str) -> sp.Symbol:
     import sympy as sp
 
     return sp.Symbol(name)
@@ -74,7 +80,7 @@ def mathml(expr: Any, *, dotted: dict[str, tuple[str, str]] | None = None, block
     return f'<math{disp}>{inner}</math>'
 
 
-def find_model(kind: str, module: str):
+def find_model(kind: str, module: str) -> LagrangianModel:
     """The :class:`LagrangianModel` named *module* for plant *kind* (crane: cartpole's)."""
     from ..plants.registry import KINDS
 
@@ -145,7 +151,7 @@ def equations_of_motion(kind: str, module: str) -> EquationSet:
     )
 
 
-def _latex(expr) -> str:
+def _latex(expr: sp.Basic) -> str:
     import sympy as sp
 
     return sp.latex(expr)

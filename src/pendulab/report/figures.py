@@ -11,18 +11,24 @@ from __future__ import annotations
 
 import io
 from collections.abc import Callable
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
+import numpy.typing as npt
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
 
 __all__ = ["FIGURES", "png", "figure_000", "figure_001", "figure_002", "figure_003",
            "figure_004"]
 
-PRINTED = dict(color="#b3261e", marker="X", s=70, zorder=5)
-COMPUTED = dict(color="#1d4f91", marker="o", s=40, zorder=5)
+PRINTED: dict[str, Any] = dict(color="#b3261e", marker="X", s=70, zorder=5)
+COMPUTED: dict[str, Any] = dict(color="#1d4f91", marker="o", s=40, zorder=5)
 
 
-def _new(n: int = 1, width: float = 7.2, height: float = 3.3, fig=None):
+def _new(n: int = 1, width: float = 7.2, height: float = 3.3,
+         fig: Figure | None = None) -> tuple[Figure, list[Axes]]:
     """A figure with *n* panels side by side (on *fig* when given)."""
     from matplotlib.figure import Figure
 
@@ -32,7 +38,7 @@ def _new(n: int = 1, width: float = 7.2, height: float = 3.3, fig=None):
     return fig, axes
 
 
-def png(fig, dpi: int = 90) -> bytes:
+def png(fig: Figure, dpi: int = 90) -> bytes:
     """The figure as PNG bytes (Agg canvas; no pyplot, no global backend)."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg
 
@@ -42,7 +48,7 @@ def png(fig, dpi: int = 90) -> bytes:
     return buf.getvalue()
 
 
-def _step(num, den, t, unit: float = 1.0) -> np.ndarray:
+def _step(num: npt.ArrayLike, den: npt.ArrayLike, t: np.ndarray, unit: float = 1.0) -> np.ndarray:
     """Step response of num/den at times *t* (s), computed in the time unit 1/unit."""
     import control
 
@@ -54,7 +60,7 @@ def _step(num, den, t, unit: float = 1.0) -> np.ndarray:
     return np.asarray(control.step_response(control.tf(ns / ds[0], ds / ds[0]), t * unit).outputs)
 
 
-def figure_000(fig=None):
+def figure_000(fig: Figure | None = None) -> Figure:
     """Table 8's PID on eq. (184): the step response the printed gains give, and Table 8."""
     from ..reproduction import printed
     from ..reproduction._tools import pid_polys
@@ -84,7 +90,7 @@ def figure_000(fig=None):
     return fig
 
 
-def figure_001(fig=None):
+def figure_001(fig: Figure | None = None) -> Figure:
     """No-load wheel speed against motor voltage: the model and 001's printed speeds."""
     from ..reproduction import printed
     from ..reproduction.seed001 import RPM, _noload_speed, _plant
@@ -110,7 +116,7 @@ def figure_001(fig=None):
     return fig
 
 
-def figure_002(fig=None):
+def figure_002(fig: Figure | None = None) -> Figure:
     """Step responses of eq. (51) (analytic gains) and eq. (52) (tuned), with 002's readings."""
     from ..design.pid import pid_analytic
     from ..reproduction import printed
@@ -124,7 +130,7 @@ def figure_002(fig=None):
         "eq48.Kp", "s413.Ki", "eq49.Kd", "s413.peak", "s413.peak_time", "s413.plateau",
         "s413.settled", "s414.overshoot", "s414.peak_time", "s414.settling")}
 
-    def resp(Kp, Ki, Kd):
+    def resp(Kp: float, Ki: float, Kd: float) -> np.ndarray:
         nc, dc = pid_polys(Kp, Ki, Kd)
         nL = np.polymul(nc, ng)
         return _step(nL, np.polyadd(np.polymul(dc, dg), nL), t)
@@ -159,7 +165,7 @@ def figure_002(fig=None):
     return fig
 
 
-def figure_003(fig=None):
+def figure_003(fig: Figure | None = None) -> Figure:
     """z-plane: the printed RST's closed-loop poles, the correct RST's, and P(z)'s."""
     from ..design.rst import closed_loop_polynomial, rst_place
     from ..reproduction.seed003 import printed_rst
@@ -188,7 +194,7 @@ def figure_003(fig=None):
     return fig
 
 
-def figure_004(ax=None):
+def figure_004(ax: Any = None) -> Figure:
     """eq. (28) entries recomputed from Table 3 and from the SRV02 high-gear set, over printed."""
     from ..reproduction import printed
     from ..reproduction.seed004 import _entries, _plant

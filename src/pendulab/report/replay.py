@@ -23,6 +23,11 @@ import math
 import warnings
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from ..sim.engine import SimResult
+    from ..sim.scenario import Scenario
 
 __all__ = ["Replay", "replay", "PAIRS", "WHY"]
 
@@ -83,7 +88,7 @@ def _examples() -> Path | None:
     return default_examples_dir()
 
 
-def _run(path: Path):
+def _run(path: Path) -> tuple[Scenario, SimResult]:
     from ..sim.scenario import load_scenario
 
     with warnings.catch_warnings():
@@ -92,7 +97,7 @@ def _run(path: Path):
         return sc, sc.simulate()
 
 
-def _what(r) -> str:
+def _what(r: SimResult) -> str:
     m = r.metrics
     if m["fell_at"] is not None:
         return f"falls at {m['fell_at']:.3g} s"
@@ -105,13 +110,13 @@ def _what(r) -> str:
     return f"does not hold ({why})"
 
 
-def outcome_line(seed: str, printed, corrected) -> str:
+def outcome_line(seed: str, printed: SimResult, corrected: SimResult) -> str:
     """One line: the printed controller's measured outcome, why, and the corrected design's."""
     return (f"As printed it {_what(printed)}: {WHY[seed]}; the corrected design "
             f"{_what(corrected)}.")
 
 
-def overlay_png(printed, corrected, *, title: str) -> bytes:
+def overlay_png(printed: SimResult, corrected: SimResult, *, title: str) -> bytes:
     """Pendulum angle error (deg) and input (its unit) of both runs on the same axes."""
     import numpy as np
     from matplotlib.figure import Figure
@@ -139,7 +144,7 @@ def overlay_png(printed, corrected, *, title: str) -> bytes:
     return buf.getvalue()
 
 
-def replay(seed: str, runs=None) -> Replay | None:
+def replay(seed: str, runs: object = None) -> Replay | None:
     """The seed's controller replayed as printed vs corrected, or None (no scenarios here)."""
     del runs
     pair = PAIRS.get(seed)

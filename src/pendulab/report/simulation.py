@@ -10,9 +10,13 @@ import dataclasses
 import io
 import tomllib
 import warnings
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from ..sim.scenario import Scenario
 
 __all__ = ["SimRun", "default_examples_dir", "scenarios_for", "run_scenario", "run_scenarios"]
 
@@ -57,7 +61,7 @@ def scenarios_for(preset: str, examples: Path | None) -> list[Path]:
     return out
 
 
-def _non_idealities(sc) -> list[str]:
+def _non_idealities(sc: Scenario) -> list[str]:
     """Human-readable list of what makes the run differ from the ideal linear loop."""
     items = []
     act = sc.actuator
@@ -106,6 +110,6 @@ def run_scenario(path: Path, overrides: list[str] | None = None) -> SimRun:
     )
 
 
-def run_scenarios(jobs) -> list[SimRun]:
+def run_scenarios(jobs: Iterable[tuple[str | Path, Iterable[str]]]) -> list[SimRun]:
     """:func:`run_scenario` for each ``(path, overrides)`` (a worker-process entry point)."""
     return [run_scenario(Path(p), list(ov)) for p, ov in jobs]
