@@ -116,6 +116,7 @@ class Furuta(Plant):
     kind = "furuta"
     description = "rotary arm + pendulum on a geared servo (Quanser SRV02 model); Vm or torque"
     params_type = FurutaParams
+    params: FurutaParams
     default_preset = "furuta/srv02-high-gear"
     forms = (
         Form("standard", "Vm", "furuta_voltage", "input: motor voltage (004 eq. 26)"),

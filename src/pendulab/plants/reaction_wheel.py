@@ -138,6 +138,7 @@ class ReactionWheel(Plant):
     kind = "reaction-wheel"
     description = "pendulum balanced by a motor-driven wheel at its tip, with counterweight"
     params_type = ReactionWheelParams
+    params: ReactionWheelParams
     default_preset = "reaction-wheel/bike-disc"
     forms = (Form("standard", "V", "reaction_wheel_voltage", "input: motor voltage"),)
     signals = {

@@ -86,7 +86,7 @@ def seed_text(seed: str) -> list[str] | None:
     return path.read_text(encoding="utf-8").splitlines()
 
 
-def _fmt(v) -> str:
+def _fmt(v: object) -> str:
     if isinstance(v, str):
         return v
     if isinstance(v, float) and math.isinf(v):

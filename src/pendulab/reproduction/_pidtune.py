@@ -14,7 +14,7 @@ import numpy as np
 __all__ = ["pid_tune_checks"]
 
 
-def _loop_facts(num, den, gains: tuple[float, float, float], unit: float = 1.0,
+def _loop_facts(num: np.ndarray, den: np.ndarray, gains: tuple[float, float, float], unit: float = 1.0,
                 cancelled: bool = False) -> dict[str, Any]:
     """Phase margin, crossover, overshoot and settling of an ideal PID on num/den
     (*cancelled*: the PID's integrator already cancelled against a plant zero at s = 0, which
@@ -45,7 +45,7 @@ def _loop_facts(num, den, gains: tuple[float, float, float], unit: float = 1.0,
             "overshoot": os_, "settling": ts}
 
 
-def _tuned(num, den, **kw) -> dict[str, Any]:
+def _tuned(num: np.ndarray, den: np.ndarray, **kw: Any) -> dict[str, Any]:
     from ..design.pid import pid_tune
     from ..errors import DesignError
 

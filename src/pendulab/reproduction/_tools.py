@@ -2,21 +2,27 @@
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import replace
+from typing import TYPE_CHECKING
 
 import numpy as np
+import numpy.typing as npt
+
+if TYPE_CHECKING:
+    from ._core import Comparison
 
 __all__ = ["poles", "match_poles", "pid_polys", "unreduced_closed_loop", "stepinfo_scaled",
            "coeff_rows"]
 
 
-def poles(A) -> np.ndarray:
+def poles(A: npt.ArrayLike) -> np.ndarray:
     """Eigenvalues of ``A`` sorted by real part."""
     ev = np.linalg.eigvals(np.asarray(A, dtype=float))
     return ev[np.argsort(ev.real)]
 
 
-def match_poles(published: list[float], computed) -> list[complex]:
+def match_poles(published: list[float], computed: Iterable[complex]) -> list[complex]:
     """For each published pole (in order), the nearest computed pole not matched yet."""
     remaining = list(computed)
     out = []
@@ -33,7 +39,9 @@ def pid_polys(Kp: float, Ki: float, Kd: float) -> tuple[np.ndarray, np.ndarray]:
     return np.array([Kd, Kp], dtype=float), np.array([1.0])
 
 
-def unreduced_closed_loop(num_c, den_c, num_g, den_g) -> tuple[np.ndarray, np.ndarray]:
+def unreduced_closed_loop(
+    num_c: np.ndarray, den_c: np.ndarray, num_g: np.ndarray, den_g: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
     """``L/(1 + L)`` computed the way MATLAB's ``L/(1+L)`` does with transfer-function objects:
     ``(nL dL) / (dL (dL + nL))``, nothing cancelled (002 eqs. 45, 51-52; 000 eq. 185)."""
     nL = np.polymul(num_c, num_g)
@@ -66,7 +74,7 @@ def stepinfo_scaled(num, den, unit: float):
 
 
 def coeff_rows(seed: str, item: str, keys: dict[str, float], *, where_printed: str,
-               why: str = "", note: str = "", rtol: float = 5e-3):
+               why: str = "", note: str = "", rtol: float = 5e-3) -> list[Comparison]:
     """Rows comparing printed polynomial coefficients with computed ones.
 
     *keys* maps registry keys to the computed coefficient.

@@ -4,11 +4,16 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
+from typing import TYPE_CHECKING, cast
 
 import numpy as np
 
 from ._core import Comparison, claim, compare, printed
 from ._tools import match_poles, poles
+
+if TYPE_CHECKING:
+    from ..plants.base import Plant
+    from ..plants.reaction_wheel import ReactionWheel
 
 __all__ = ["rows", "PRESET"]
 
@@ -23,10 +28,10 @@ def rows() -> list[Comparison]:
             + cost_rows())
 
 
-def _plant(**overrides):
+def _plant(**overrides: float) -> ReactionWheel:
     from ..plants.registry import get_plant
 
-    return get_plant("reaction-wheel", preset=PRESET, overrides=overrides or None)
+    return cast("ReactionWheel", get_plant("reaction-wheel", preset=PRESET, overrides=overrides or None))
 
 
 def model_rows() -> list[Comparison]:
@@ -142,7 +147,7 @@ def motor_rows() -> list[Comparison]:
     return out
 
 
-def _noload_speed(plant, V: float) -> float:
+def _noload_speed(plant: Plant, V: float) -> float:
     """Wheel speed (rad/s) at which the motor torque vanishes, from the generated dynamics
     (pendulum upright and at rest: the wheel's acceleration is then zero only with zero torque)."""
     from scipy.optimize import brentq

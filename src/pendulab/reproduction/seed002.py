@@ -8,7 +8,7 @@ from dataclasses import replace
 
 import numpy as np
 
-from ._core import Comparison, claim, compare, printed
+from ._core import Comparison, Printed, claim, compare, printed
 from ._tools import coeff_rows, pid_polys, unreduced_closed_loop
 
 __all__ = ["rows", "PRESET", "eq40", "tuned_gains"]
@@ -73,7 +73,7 @@ def plant_rows() -> list[Comparison]:
     ]
 
 
-def _spec():
+def _spec() -> tuple[float, float, complex]:
     from ..analysis.specs import dominant_pole, wn_from_settling, zeta_from_overshoot
 
     zeta = zeta_from_overshoot(float(printed("002.s412.overshoot").value))
@@ -149,7 +149,8 @@ def analytic_rows() -> list[Comparison]:
     return out
 
 
-def _step_rows(nc, dc, ng, dg, gains) -> list[Comparison]:
+def _step_rows(nc: np.ndarray, dc: np.ndarray, ng: np.ndarray, dg: np.ndarray,
+               gains: tuple[Printed, ...]) -> list[Comparison]:
     """§4.1.3's reading of Fig. 19 (the printed analytic gains)."""
     import control
 

@@ -30,7 +30,7 @@ def rows() -> list[Comparison]:
     return identification_rows() + model_rows() + spec_rows() + rst_rows()
 
 
-def _mode():
+def _mode() -> tuple[float, float]:
     """ζ, ωn of the preset's hanging oscillation (from the generated dynamics)."""
     from ..plants.registry import get_plant
 

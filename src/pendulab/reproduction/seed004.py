@@ -2,10 +2,16 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING, cast
+
 import numpy as np
 
 from ._core import Comparison, claim, compare, printed
 from ._tools import match_poles
+
+if TYPE_CHECKING:
+    from ..plants.base import Plant
+    from ..plants.furuta import Furuta
 
 __all__ = ["rows", "PRESET"]
 
@@ -19,13 +25,13 @@ def rows() -> list[Comparison]:
     return model_rows() + table3_rows() + tf_rows() + design_rows() + parts_rows()
 
 
-def _plant(**overrides):
+def _plant(**overrides: float) -> Furuta:
     from ..plants.registry import get_plant
 
-    return get_plant("furuta", preset=PRESET, overrides=overrides or None)
+    return cast("Furuta", get_plant("furuta", preset=PRESET, overrides=overrides or None))
 
 
-def _entries(plant) -> dict[str, float]:
+def _entries(plant: Plant) -> dict[str, float]:
     sys = plant.linearize("upright")
     out = {k: float(sys.A[i, j]) for k, (i, j) in _ENTRIES.items()}
     out.update(B3=float(sys.B[2, 0]), B4=float(sys.B[3, 0]))
@@ -52,7 +58,7 @@ def table3_rows() -> list[Comparison]:
     ratio_pub = pub["A33"] / pub["B3"]
     motor_src = tuple(p(f"004.table3.{k}") for k in ("Kt", "Km", "Rm", "eta_m", "eta_g"))
 
-    def ratio(**ov) -> float:  # A33/B3 depends on the motor, the gear and Beq only
+    def ratio(**ov: float) -> float:  # A33/B3 depends on the motor, the gear and Beq only
         e = _entries(_plant(**motor, **ov))
         return e["A33"] / e["B3"]
 
@@ -63,7 +69,7 @@ def table3_rows() -> list[Comparison]:
     pre = _plant().params
     x0 = np.log([pre.m * t3["Kg"] / pre.Kg, pre.L, pre.r, pre.Jeq * t3["Kg"] / pre.Kg])
 
-    def resid(x):
+    def resid(x: np.ndarray) -> list[float]:
         m, L, r, J = np.exp(x)
         e = _entries(_plant(**motor, Kg=t3["Kg"], Beq=Beq_need, m=m, L=L, r=r, Jeq=J))
         return [e[k] / pub[k] - 1.0 for k in pub]
@@ -158,7 +164,7 @@ def design_rows() -> list[Comparison]:
     g = tf_summary(plant.transfer_functions()["alpha"])
     const = g.den[-1]  # the constant term any α-only controller must overcome
 
-    def cl(Kp, Ki, Kd):
+    def cl(Kp: float, Ki: float, Kd: float) -> np.ndarray:
         nc, dc = pid_polys(Kp, Ki, Kd)
         return np.roots(np.polyadd(np.polymul(dc, g.den), np.polymul(nc, g.num)))
 
