@@ -34,13 +34,15 @@ import warnings
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Literal
+from typing import TYPE_CHECKING, Literal
 
 import numpy as np
-import numpy.typing as npt
 
 from ._arrays import as_1d
 from .errors import DataError, DataWarning, ParameterError
+
+if TYPE_CHECKING:
+    import numpy.typing as npt
 
 __all__ = [
     "DataError",

@@ -11,12 +11,12 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import numpy.typing as npt
 
 from ..errors import DimensionError, ParameterError, unknown
 
 if TYPE_CHECKING:
     import control
+    import numpy.typing as npt
 
 __all__ = [
     "SisoModel",

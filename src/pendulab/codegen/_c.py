@@ -13,13 +13,16 @@ from __future__ import annotations
 import re
 from collections.abc import Iterable
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
-import numpy.typing as npt
 
 from .. import layout as L
 from ._filters import filter_steps
 from ._lit import _C_KEYWORDS, _IDENT, CodegenError, c_identifier, ctype, fn, lit
+
+if TYPE_CHECKING:
+    import numpy.typing as npt
 
 __all__ = ["CodegenError", "LoopSpec", "emit_header", "emit_source", "emit_harness", "c_identifier"]
 

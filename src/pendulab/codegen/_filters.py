@@ -16,12 +16,15 @@ A stand-alone filter becomes ``<name>_state``, ``<name>_reset(s)`` and
 from __future__ import annotations
 
 from collections.abc import Collection
+from typing import TYPE_CHECKING
 
 import numpy as np
-import numpy.typing as npt
 
 from .. import layout as L
 from ._lit import CodegenError, c_identifier, ctype, fn, lit
+
+if TYPE_CHECKING:
+    import numpy.typing as npt
 
 __all__ = ["emit_filter", "filter_steps", "FILTER_STEPS"]
 

@@ -5,12 +5,14 @@ from __future__ import annotations
 import math
 import re
 from collections.abc import Callable
-from typing import Literal
+from typing import TYPE_CHECKING, Literal
 
 import numpy as np
-import numpy.typing as npt
 
 from ..errors import PendulabError
+
+if TYPE_CHECKING:
+    import numpy.typing as npt
 
 FloatType = Literal["float32", "float64"]
 FLOAT_TYPES: tuple[str, ...] = ("float32", "float64")

@@ -18,13 +18,15 @@ import dataclasses
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
-import numpy.typing as npt
 
 from .. import layout as L
 from ..errors import DimensionError, ParameterError, unknown
+
+if TYPE_CHECKING:
+    import numpy.typing as npt
 
 __all__ = ["Controller", "StateFeedback", "PID", "RST", "LTIController", "SwingUpSupervisor"]
 

@@ -21,14 +21,16 @@ accelerometer, ``θf(0) = θa(0)`` (unless ``theta0`` is given).
 
 from __future__ import annotations
 
-from typing import Literal
+from typing import TYPE_CHECKING, Literal
 
 import numpy as np
-import numpy.typing as npt
 
 from .. import layout as L
 from .._arrays import as_1d
 from ._common import check_dt, check_positive, same_length
+
+if TYPE_CHECKING:
+    import numpy.typing as npt
 
 __all__ = ["ComplementaryFilter", "alpha_from_time_constant"]
 

@@ -7,14 +7,16 @@ the signs of your mounting (002's firmware uses ``atan2(−ax, az)``).
 from __future__ import annotations
 
 import warnings
-from typing import overload
+from typing import TYPE_CHECKING, overload
 
 import numpy as np
-import numpy.typing as npt
 
 from .._arrays import as_1d
 from ..errors import DataError, DataWarning
 from ._common import check_dt
+
+if TYPE_CHECKING:
+    import numpy.typing as npt
 
 __all__ = ["inclination_two_axis", "inclination_three_axis", "GyroIntegrator", "BiasCalibrator"]
 

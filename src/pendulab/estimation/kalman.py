@@ -26,13 +26,16 @@ from __future__ import annotations
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
-import numpy.typing as npt
 
 from .._arrays import as_1d
 from ..errors import DimensionError, ParameterError
 from ._common import check_dt, check_positive
+
+if TYPE_CHECKING:
+    import numpy.typing as npt
 
 __all__ = [
     "KalmanFilter",

@@ -15,13 +15,17 @@ Both recursions are :mod:`pendulab.estimation._kernels` steps (``fd_velocity_ste
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
-import numpy.typing as npt
 
 from .. import layout as L
 from .._arrays import as_1d
 from ..errors import ParameterError
 from ._common import check_dt, check_positive
+
+if TYPE_CHECKING:
+    import numpy.typing as npt
 
 __all__ = ["FirstOrderVelocityFilter", "ExponentialSmoother"]
 

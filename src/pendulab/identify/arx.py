@@ -22,13 +22,13 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Literal
 
 import numpy as np
-import numpy.typing as npt
 
 from ..errors import DesignError, ParameterError
 from ..records import DataError, as_1d, check_min_samples, check_time, fit_percent
 
 if TYPE_CHECKING:
     import control
+    import numpy.typing as npt
 
 __all__ = ["ARX", "OutputError", "OrderScore", "select_order", "d2c"]
 

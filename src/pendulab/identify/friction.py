@@ -57,7 +57,6 @@ from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
-import numpy.typing as npt
 
 from ..errors import ParameterError
 from ..records import (
@@ -77,6 +76,7 @@ from ..records import (
 if TYPE_CHECKING:
     from typing import TypeAlias
 
+    import numpy.typing as npt
     from matplotlib.figure import Figure
 
     #: one record's samples, or several records' (a sequence of 1-D arrays)

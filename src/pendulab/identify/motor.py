@@ -29,13 +29,15 @@ import warnings
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
-from typing import Literal
+from typing import TYPE_CHECKING, Literal
 
 import numpy as np
-import numpy.typing as npt
 
 from ..errors import ParameterError
 from ..records import CsvData, DataError, DataWarning, as_1d, fit_percent, read_csv
+
+if TYPE_CHECKING:
+    import numpy.typing as npt
 
 __all__ = [
     "DCMotorIdentifier",

@@ -24,11 +24,11 @@ from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import numpy.typing as npt
 
 from ..errors import ParameterError, PendulabError
 
 if TYPE_CHECKING:
+    import numpy.typing as npt
     import serial
 
     from ..codegen._hil import FrameParser

@@ -28,12 +28,13 @@ from collections.abc import Callable, Iterable
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import numpy.typing as npt
 
 from ..errors import ParameterError
 from .registers import COMMANDS, MODES, STATUS_BITS, RegisterMap, WriteRefused
 
 if TYPE_CHECKING:
+    import numpy.typing as npt
+
     from ..controllers import Controller
     from ..sim.scenario import Scenario
 

@@ -7,9 +7,10 @@ from dataclasses import replace
 from typing import TYPE_CHECKING
 
 import numpy as np
-import numpy.typing as npt
 
 if TYPE_CHECKING:
+    import numpy.typing as npt
+
     from ._core import Comparison
 
 __all__ = ["poles", "match_poles", "pid_polys", "unreduced_closed_loop", "stepinfo_scaled",
