@@ -2,14 +2,19 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from .errors import DataError
 
+if TYPE_CHECKING:
+    import numpy.typing as npt
+
 __all__ = ["as_1d"]
 
 
-def as_1d(x, name: str) -> np.ndarray:
+def as_1d(x: npt.ArrayLike, name: str) -> np.ndarray:
     """A finite float 1-D array, or a :class:`~pendulab.errors.DataError` naming *name*."""
     a = np.asarray(x, dtype=float)
     if a.ndim == 0:

@@ -11,13 +11,18 @@ the corresponding code of :mod:`pendulab.sim._engine` (``sense``, ``controller_s
 from __future__ import annotations
 
 import re
+from collections.abc import Iterable
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from .. import layout as L
 from ._filters import filter_steps
 from ._lit import _C_KEYWORDS, _IDENT, CodegenError, c_identifier, ctype, fn, lit
+
+if TYPE_CHECKING:
+    import numpy.typing as npt
 
 __all__ = ["CodegenError", "LoopSpec", "emit_header", "emit_source", "emit_harness", "c_identifier"]
 
@@ -60,7 +65,7 @@ def check_spec(spec: LoopSpec) -> None:
         raise CodegenError(f"controller kind {spec.ckind}: no C translation")
 
 
-def _arr(vals, ft: str) -> str:
+def _arr(vals: npt.ArrayLike, ft: str) -> str:
     return "{" + ", ".join(lit(v, ft) for v in np.ravel(vals)) + "}"
 
 
@@ -200,7 +205,7 @@ def _inputs(spec: LoopSpec) -> list[tuple[str, str, str]]:
     return out
 
 
-def _decl(fields) -> str:
+def _decl(fields: Iterable[tuple[str, str, str]]) -> str:
     return "".join(f"    {t} {d};  /* {doc} */\n" for t, d, doc in fields)
 
 

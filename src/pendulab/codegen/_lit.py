@@ -4,11 +4,15 @@ from __future__ import annotations
 
 import math
 import re
-from typing import Literal
+from collections.abc import Callable
+from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 
 from ..errors import PendulabError
+
+if TYPE_CHECKING:
+    import numpy.typing as npt
 
 FloatType = Literal["float32", "float64"]
 FLOAT_TYPES: tuple[str, ...] = ("float32", "float64")
@@ -50,14 +54,14 @@ def ctype(ft: str) -> str:
     return "float" if ft == "float32" else "double"
 
 
-def rounder(ft: str):
+def rounder(ft: str) -> Callable[[npt.ArrayLike], np.ndarray]:
     """A function rounding coefficients as the generated code stores them."""
     if ft == "float32":
         return lambda a: np.asarray(a, dtype=float).astype(np.float32).astype(float)
     return lambda a: np.asarray(a, dtype=float)
 
 
-def round_sig(a, digits: int = 4) -> np.ndarray:
+def round_sig(a: npt.ArrayLike, digits: int = 4) -> np.ndarray:
     """Round every entry to ``digits`` significant digits (as a printed table does)."""
     arr = np.asarray(a, dtype=float)
     return np.vectorize(lambda x: float(f"{x:.{digits}g}"), otypes=[float])(arr) if arr.size else arr

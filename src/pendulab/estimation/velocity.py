@@ -15,12 +15,17 @@ Both recursions are :mod:`pendulab.estimation._kernels` steps (``fd_velocity_ste
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from .. import layout as L
 from .._arrays import as_1d
 from ..errors import ParameterError
 from ._common import check_dt, check_positive
+
+if TYPE_CHECKING:
+    import numpy.typing as npt
 
 __all__ = ["FirstOrderVelocityFilter", "ExponentialSmoother"]
 
@@ -68,7 +73,7 @@ class ExponentialSmoother:
 
         return float(lowpass_step(self._st, float(v), self.alpha))
 
-    def filter(self, v) -> np.ndarray:
+    def filter(self, v: npt.ArrayLike) -> np.ndarray:
         """Offline over an array (the same step, compiled), continuing the current state."""
         from ._kernels import lowpass_run
 
@@ -127,7 +132,7 @@ class FirstOrderVelocityFilter:
 
         return float(fd_velocity_step(self._st, float(position), self.h, self.a, 1))
 
-    def filter(self, position) -> np.ndarray:
+    def filter(self, position: npt.ArrayLike) -> np.ndarray:
         """Offline over an array of positions (the same step, compiled), continuing the state."""
         from ._kernels import fd_velocity_run
 

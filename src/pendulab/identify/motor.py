@@ -29,12 +29,15 @@ import warnings
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
-from typing import Literal
+from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 
 from ..errors import ParameterError
 from ..records import CsvData, DataError, DataWarning, as_1d, fit_percent, read_csv
+
+if TYPE_CHECKING:
+    import numpy.typing as npt
 
 __all__ = [
     "DCMotorIdentifier",
@@ -151,9 +154,9 @@ class DCMotorIdentifier:
         locked_voltage: float,
         locked_current: float,
         tau_e: float,
-        voltage,
-        current,
-        speed,
+        voltage: npt.ArrayLike,
+        current: npt.ArrayLike,
+        speed: npt.ArrayLike,
         tau_m: float,
     ) -> DCMotorIdentifier:
         """Compute the parameters from the bench results.
@@ -228,7 +231,7 @@ class DCMotorIdentifier:
         self.fit_percent_ = fit_percent(emf, k * w)
         return self
 
-    def score(self, *, voltage, current, speed) -> float:
+    def score(self, *, voltage: npt.ArrayLike, current: npt.ArrayLike, speed: npt.ArrayLike) -> float:
         """Fit percent of ``k ω`` against ``U − Ra I`` on (other) steady-speed data."""
         U = as_1d(voltage, "voltage")
         current_a = as_1d(current, "current") * _CURRENT[self.current_unit]

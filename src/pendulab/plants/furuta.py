@@ -28,9 +28,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 from .base import Equilibrium, Form, Plant, Signal
 from .params import Params, param
+
+if TYPE_CHECKING:
+    from ._lagrange import LagrangianModel
 
 __all__ = ["FurutaParams", "Furuta", "lagrangian_models"]
 
@@ -66,7 +70,7 @@ class FurutaParams(Params):
         return v
 
 
-def lagrangian_models():
+def lagrangian_models() -> list[LagrangianModel]:
     """The Furuta forms (generation time)."""
     import sympy as sp
 
@@ -112,6 +116,7 @@ class Furuta(Plant):
     kind = "furuta"
     description = "rotary arm + pendulum on a geared servo (Quanser SRV02 model); Vm or torque"
     params_type = FurutaParams
+    params: FurutaParams
     default_preset = "furuta/srv02-high-gear"
     forms = (
         Form("standard", "Vm", "furuta_voltage", "input: motor voltage (004 eq. 26)"),
