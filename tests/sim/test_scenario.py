@@ -90,3 +90,19 @@ def test_cli_error_is_one_line(tmp_path, capsys):
     rc = main(["simulate", str(_write(tmp_path, BASE)), "--set", "controller.Q=[1,2]"])
     err = capsys.readouterr().err
     assert rc == 2 and "controller.Q" in err and len(err.strip().splitlines()) == 1
+
+
+def test_simulate_text_output_for_runs_that_do_not_settle_or_fall(capsys):
+    """Text output (not only --json) for every kind of outcome: a run that never settles shows
+    'not settled', a fall is named, and the verdict line says which criterion failed."""
+    from pendulab.cli import main
+
+    root = Path(__file__).parents[2] / "examples"
+    for f, expect in (("seeds/002-as-printed.toml", "FELL OVER"),
+                      ("seeds/002-pid-corrected.toml", "drifts"),
+                      ("furuta-lqr.toml", "verdict: holds")):
+        assert main(["simulate", str(root / f)]) == 0
+        out = capsys.readouterr().out
+        assert expect in out and "settling_time" in out
+    # furuta-lqr's band (2 % of its 0.1 rad peak) is finer than its encoder: it never settles in it
+    assert "not settled" in out

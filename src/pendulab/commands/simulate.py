@@ -61,9 +61,13 @@ def run(args: argparse.Namespace) -> int:
         print(f"  state became non-finite at t = {m['nonfinite_at']:.3f} s")
     if m["caught_at"] is not None:
         print(f"  caught upright at t = {m['caught_at']:.3f} s")
+    print(f"  verdict: {m['verdict']} (metrics on {result.angle}, reference {result.angle_ref:.4g} rad)")
     for k in ("iae", "ise", "max_abs_angle", "final_abs_angle", "control_energy",
-              "saturation_fraction", "settling_time"):
-        print(f"  {k:<20} {m[k]:.5g}")
+              "saturation_fraction", "tail_saturation_fraction", "chatter_index", "settling_time",
+              "drift_rate"):
+        v = m[k]
+        shown = ("not settled" if k == "settling_time" else "-") if v is None else f"{v:.5g}"
+        print(f"  {k:<24} {shown}")
     for k, v in files.items():
         print(f"  wrote {k}: {v}")
     return 0
