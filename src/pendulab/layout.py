@@ -190,3 +190,20 @@ M_DRIFT_NA = 17  # samples in each of those windows
 M_DRIFT_NB = 18
 M_UABS_MAX = 19  # max |applied input|
 M_SIZE = 20
+
+# --- noise generator state (one per trial; sim._random) -------------------------------------
+# Numba's np.random stream (MT19937 seeded like np.random.seed(int), polar-method normals) kept
+# in an explicit float64 vector, so that every trial of a batch carries its own stream.
+RNG_MT = 0  # the 624 words of the Mersenne Twister state
+RNG_INDEX = 624  # next word
+RNG_HAS_GAUSS = 625  # 1: a second normal deviate is cached
+RNG_GAUSS = 626  # ... this one
+RNG_SIZE = 627
+
+# --- held values of the closed loop, one column per trial (sim.kernels) ----------------------
+H_U = 0  # input held by the zero-order hold
+H_U_NEXT = 1  # command waiting for the one-sample delay
+H_DRAND = 2  # value of the random input disturbance
+H_NSAT = 3  # saturated samples so far
+H_EPEAK = 4  # peak angle error so far (settling band)
+H_SIZE = 5

@@ -42,6 +42,7 @@ from ..layout import (
     U_MAX,
     V_DROP,
 )
+from ._random import std_normal
 
 
 @kernel(inline=True)
@@ -69,7 +70,7 @@ def actuate(u, cfg):
 
 
 @kernel(inline=True)
-def sense(x, xdot, cfg, mode, spar, sst, y):
+def sense(x, xdot, cfg, mode, spar, sst, y, rng):
     """Measurements of the state ``x`` into ``y`` (one control sample).
 
     ``xdot`` (the state derivative at this instant) feeds the IMU model, whose accelerometer
@@ -85,12 +86,12 @@ def sense(x, xdot, cfg, mode, spar, sst, y):
             if q > 0.0:
                 v = np.round(v / q) * q
             if spar[i, SP_STD] > 0.0:
-                v += spar[i, SP_STD] * np.random.standard_normal()
+                v += spar[i, SP_STD] * std_normal(rng)
             y[i] = v
         elif m == SENS_GYRO:
             y[i] = x[i] + cfg[IMU_GYRO_BIAS] - cfg[IMU_BIAS_COMP]
             if cfg[IMU_GYRO_STD] > 0.0:
-                y[i] += cfg[IMU_GYRO_STD] * np.random.standard_normal()
+                y[i] += cfg[IMU_GYRO_STD] * std_normal(rng)
         elif m == 0:
             y[i] = x[i]
     for i in range(n):
@@ -104,9 +105,9 @@ def sense(x, xdot, cfg, mode, spar, sst, y):
             ff, fu = imu_specific_force(x[int(cfg[IMU_THETA])], x[thdi], xdot[thdi], ab, cfg[IMU_D],
                                         cfg[IMU_G])
             if cfg[IMU_ACC_STD] > 0.0:
-                ff += cfg[IMU_ACC_STD] * np.random.standard_normal()
-                fu += cfg[IMU_ACC_STD] * np.random.standard_normal()
+                ff += cfg[IMU_ACC_STD] * std_normal(rng)
+                fu += cfg[IMU_ACC_STD] * std_normal(rng)
             gyro = x[thdi] + cfg[IMU_GYRO_BIAS] - cfg[IMU_BIAS_COMP]
             if cfg[IMU_GYRO_STD] > 0.0:
-                gyro += cfg[IMU_GYRO_STD] * np.random.standard_normal()
+                gyro += cfg[IMU_GYRO_STD] * std_normal(rng)
             y[i] = complementary_step(sst[i], accel_angle(ff, fu), gyro * Ts, cfg[IMU_ALPHA])

@@ -735,13 +735,19 @@ class Stepper:
             self._x0 = np.array(x0, dtype=float)
         self.x = self._x0.copy()
         n = self.x.size
-        self.cst = self._pk.cst.copy()
-        self.sst = np.zeros((n, L.SST_SIZE))
-        self.hold = np.zeros(5)
+        pk = self._pk
+        self.cst = pk.cst.copy()
+        self.sst = np.zeros((1, n, L.SST_SIZE))
+        self.hold = np.zeros((L.H_SIZE, 1))
+        self.rng = np.zeros((1, L.RNG_SIZE if self._k.noisy(pk.cfg, pk.smode, pk.spar, pk.dist) else 1))
         self.metrics = np.zeros(L.M_SIZE)
         self.k = 0
         self.stopped = False
-        self._k.init(self.x, self._pk.cfg, self.hold, self.metrics)
+        self._ks = np.zeros(1, dtype=np.int64)
+        self._k.init(self.x.reshape(n, 1), pk.cfg, pk.smode, pk.spar, pk.dist,
+                     self.cst.reshape(1, -1), pk.cst, self.sst, self.hold, self.rng,
+                     self.metrics.reshape(L.M_SIZE, 1), self._ks,
+                     np.array([int(pk.cfg[L.SEED])]), np.ones(1, dtype=bool))
 
     def set_controller(self, controller) -> None:
         """Replace the controller parameters (same kind keeps its internal state)."""
@@ -771,10 +777,12 @@ class Stepper:
         log_y = np.zeros((nsteps, n))
         log_u = np.zeros((nsteps, 2))
         log_m = np.zeros(nsteps)
+        self._ks[0] = self.k
         nlog, stopped = self._k.advance(
-            self.x, self.plant.param_vector, cfg, pk.smode, pk.spar, pk.dist, pk.ckind, pk.cpar,
-            self.cst, self.sst, self.hold, self.k, nsteps, False, log_t, log_x, log_y, log_u,
-            log_m, self.metrics,
+            self.x.reshape(n, 1), self.plant.param_vector.reshape(-1, 1), cfg, pk.smode, pk.spar,
+            pk.dist, pk.ckind, pk.cpar, self.cst.reshape(1, -1), self.sst, self.hold, self.rng,
+            self.metrics.reshape(L.M_SIZE, 1), self._ks, np.empty(0), np.empty((1, n)), nsteps,
+            False, log_t, log_x, log_y, log_u, log_m,
         )
         self.k += nlog
         self.stopped = bool(stopped)
