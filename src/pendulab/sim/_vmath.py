@@ -11,7 +11,8 @@ dynamics together.  :func:`vsin` and :func:`vcos` are the same functions written
   kept exactly with Knuth's TwoSum, so ``y`` carries ~130 bits of ``π/2``;
 * the minimax polynomials of FreeBSD's / fdlibm's ``__kernel_sin`` and ``__kernel_cos`` on
   ``|y| <= π/4`` with the reduced argument's low part (error < 1 ulp);
-* the quadrant ``n mod 4`` picks and signs the result with selects, not branches.
+* the quadrant ``n mod 4`` picks and signs the result arithmetically (``c·1 + s·0`` is exactly
+  ``c``), without a branch.
 
 They agree with the C library's ``sin``/``cos`` to within one unit in the last place for
 ``|x| < 2**26 ≈ 6.7e7`` rad (``tests/sim/test_vmath.py``), which is ten million turns of a
@@ -68,8 +69,7 @@ def _reduce(x):
     hi = s2 + e
     lo = (s2 - hi) + e
     q = n - 4.0 * ((n * 0.25 + _TOINT) - _TOINT)  # n mod 4, in {-2, -1, 0, 1, 2}
-    if q < 0.0:
-        q += 4.0
+    q += 4.0 * max(min(-q, 1.0), 0.0)  # ... in {0, 1, 2, 3}, without a branch
     return q, hi, lo
 
 
@@ -95,13 +95,21 @@ def _kcos(x, y):
 
 
 @kernel(inline=True)
+def _quadrant(q):
+    """``(odd, high)`` as 0.0/1.0 for the quadrant q in {0, 1, 2, 3} (min/max: selects)."""
+    high = min(max(q - 1.0, 0.0), 1.0)
+    return q - 2.0 * high, high
+
+
+@kernel(inline=True)
 def vsin(x):
     """sin(x), within 1 ulp of libm for |x| < 2**26 (module docstring)."""
     q, hi, lo = _reduce(x)
     s = _ksin(hi, lo)
     c = _kcos(hi, lo)
-    v = c if (q == 1.0 or q == 3.0) else s
-    return -v if q >= 2.0 else v
+    odd, high = _quadrant(q)
+    # c*odd + s*(1 - odd) is exactly c or s (a select the vectorizer keeps in registers)
+    return (1.0 - 2.0 * high) * (c * odd + s * (1.0 - odd))
 
 
 @kernel(inline=True)
@@ -110,5 +118,5 @@ def vcos(x):
     q, hi, lo = _reduce(x)
     s = _ksin(hi, lo)
     c = _kcos(hi, lo)
-    v = s if (q == 1.0 or q == 3.0) else c
-    return -v if (q == 1.0 or q == 2.0) else v
+    odd, _ = _quadrant(q)
+    return (2.0 * abs(q - 1.5) - 2.0) * (s * odd + c * (1.0 - odd))

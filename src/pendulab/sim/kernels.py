@@ -75,14 +75,7 @@ LANES = {lanes}
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-{rhs_lane}
-
-
-@njit(cache=True, inline="always", error_model="numpy")
-def rhs_lanes(X, U, P, O):
-    """The dynamics on every lane (vectorized across lanes)."""
-    for j in range(X.shape[1]):
-        rhs_lane(X, U, P, O, j)
+{rhs_lanes}
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -483,17 +476,20 @@ def render(form: str) -> str:
     def variant(name: str, doc: str, lane: str | None) -> str:
         f = copy.deepcopy(fn)
         f.name = name
-        if lane:
-            f.args.args.append(ast.arg(arg=lane))
-        f.body = [ast.Expr(ast.Constant(doc)), *copy.deepcopy(body)]
+        f.body = copy.deepcopy(body)
         f = _Vectorizable(args, lane).visit(f)
+        if lane:  # the lane loop inside the function: no array is passed per lane (refcounts)
+            rng = ast.parse(f"range({args[0]}.shape[1])", mode="eval").body
+            f.body = [ast.For(target=ast.Name(id=lane, ctx=ast.Store()), iter=rng, body=f.body,
+                              orelse=[])]
+        f.body.insert(0, ast.Expr(ast.Constant(doc)))
         return ast.unparse(ast.fix_missing_locations(f))
 
     return TEMPLATE.format(
         form=form, nx=len(gen.STATES), lanes=LANES,
         rhs=variant("rhs", f"x_dot = f(x, u, p) of {form} (its generated rhs_into).", None),
-        rhs_lane=variant("rhs_lane", f"rhs on lane j of (n, lanes) arrays ({form}'s rhs_into).",
-                         "j"),
+        rhs_lanes=variant("rhs_lanes", f"{form}'s rhs_into on every lane j of (n, lanes) arrays "
+                          "(vectorized across lanes).", "j"),
     )
 
 
