@@ -1,4 +1,4 @@
-"""``pendulab sweep``: Monte Carlo over a scenario's [sweep] table on Dask."""
+"""``pendulab sweep``: Monte Carlo over a scenario's [sweep] table, on every core or on Dask."""
 
 from __future__ import annotations
 
@@ -17,6 +17,7 @@ def register(sub) -> None:
         "given seed. Per-trial metrics go to Parquet; the summary has the success rate and "
         "percentiles.",
         epilog="examples:\n  pendulab sweep examples/cartpole-lqr-sweep.toml --trials 10000 --out out\n"
+        "  pendulab sweep examples/cartpole-lqr-sweep.toml --trials 200 --out out --trajectories\n"
         "  pendulab sweep examples/cartpole-lqr-sweep.toml --set m=0.25 --scheduler local\n"
         "  pendulab sweep examples/cartpole-lqr-sweep.toml --scheduler tcp://127.0.0.1:8786 --json",
         formatter_class=argparse.RawDescriptionHelpFormatter,
@@ -30,6 +31,11 @@ def register(sub) -> None:
                    "(default: in this process)")
     p.add_argument("--batch", type=int, help="trials per task (default: automatic)")
     p.add_argument("--out", metavar="DIR", help="write per-trial metrics (Parquet) and summary.json")
+    p.add_argument("--trajectories", action="store_true",
+                   help="also write every trial's trajectory to DIR/trajectories.parquet "
+                   "(in this process; written block by block, memory stays bounded)")
+    p.add_argument("--log-every", type=int, metavar="N",
+                   help="with --trajectories: one sample every N control periods (default: run.log_every)")
     add_scenario_set(p)
     p.add_argument("--force", action="store_true", help="overwrite existing output files")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
@@ -50,20 +56,34 @@ def run(args: argparse.Namespace) -> int:
         raise PendulabError(f"--trials must be >= 1, got {args.trials}")
     if args.workers is not None and args.workers < 1:
         raise PendulabError(f"--workers must be >= 1, got {args.workers}")
+    if args.trajectories and not args.out:
+        raise PendulabError("--trajectories needs --out DIR (the file is DIR/trajectories.parquet)")
+    if args.trajectories and args.scheduler:
+        raise PendulabError("--trajectories runs in this process: leave out --scheduler")
+    if args.log_every is not None and not args.trajectories:
+        raise PendulabError("--log-every applies to --trajectories only")
+    if args.log_every is not None and args.log_every < 1:
+        raise PendulabError(f"--log-every must be >= 1, got {args.log_every}")
     sc = load_scenario(args.scenario, args.overrides)
     out = Path(args.out) if args.out else None
     if out is not None and not args.force:
-        for f in ("trials.parquet", "summary.json"):
+        for f in ("trials.parquet", "summary.json", "trajectories.parquet"):
             if (out / f).exists():
                 raise OutputExistsError(f"refusing to overwrite {out / f}")
-    res = sweep(sc, trials=args.trials, workers=args.workers, scheduler=args.scheduler,
-                batch=args.batch, progress=not (args.no_progress or args.json))
-    files = {}
+    traj = None
     if out is not None:
         out.mkdir(parents=True, exist_ok=True)
+        traj = out / "trajectories.parquet" if args.trajectories else None
+    res = sweep(sc, trials=args.trials, workers=args.workers, scheduler=args.scheduler,
+                batch=args.batch, progress=not (args.no_progress or args.json), trajectories=traj,
+                log_every=args.log_every)
+    files = {}
+    if out is not None:
         res.trials.to_parquet(out / "trials.parquet", index=False)  # type: ignore[attr-defined]
         (out / "summary.json").write_text(json.dumps(_jsonable(res.summary), indent=2))
         files = {"trials": str(out / "trials.parquet"), "summary": str(out / "summary.json")}
+        if traj is not None:
+            files["trajectories"] = str(traj)
     s = res.summary | {"files": files, "scenario": sc.name}
     if args.json:
         emit_json(s)

@@ -11,15 +11,20 @@
 
 Trials are sampled up front from the sweep seed (initial states and parameters; trial ``i``
 gets the same numbers whatever the number of trials), trial ``i`` uses noise seed
-``seed + i``, and batches are contiguous: the per-trial results are therefore identical in
-this process, on a local Dask cluster or on a remote scheduler, whatever the batch size.
-Trajectories are never stored; each batch returns a (batch x metrics) array.
+``seed + i`` (its own generator), and the struct-of-arrays kernel (:mod:`.kernels`) gives a
+trial the same numbers in any lane of any batch: the per-trial results are therefore identical
+in this process, on a local Dask cluster or on a remote scheduler, whatever the batch size or
+the number of threads.  In this process the trials run block by block, each block on every
+core (numba threads over chunks of trials); on Dask each task is one block on one core.
+Memory is bounded: metrics are a (trials x 20) array, and per-trial trajectories, when asked
+for, are written to Parquet one block at a time.
 """
 
 from __future__ import annotations
 
 import math
 import os
+import threading
 import time
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -266,8 +271,8 @@ class Sweep:
 
     # ------------------------------------------------------------------------------ running
     def run(self, trials: int | None = None, *, executor: Any = None, batch: int | None = None,
-            workers: int | None = None, progress: bool = False,
-            connect_timeout: float = 5.0) -> SweepResult:
+            workers: int | None = None, progress: bool = False, connect_timeout: float = 5.0,
+            trajectories: str | Path | None = None, log_every: int | None = None) -> SweepResult:
         """Run the trials.
 
         Parameters
@@ -275,15 +280,23 @@ class Sweep:
         trials : int, optional
             Number of trials (default the scenario's ``sweep.trials``, else 100).
         executor : None, "local", str or dask.distributed.Client
-            ``None``: in this process on ``workers`` threads (default: every core); ``"local"``:
-            a Dask LocalCluster of ``workers`` processes; ``"tcp://host:port"``: a running Dask
-            scheduler; a ``Client``: that client.  Results are identical in every case.
+            ``None``: in this process, the struct-of-arrays kernel on ``workers`` numba threads
+            (default: every core); ``"local"``: a Dask LocalCluster of ``workers`` processes;
+            ``"tcp://host:port"``: a running Dask scheduler; a ``Client``: that client.
+            Results are identical in every case.
         batch : int, optional
-            Trials per task (default: a few tasks per worker).
+            Trials per task (default: a few tasks per worker; in this process, blocks of a few
+            thousand trials, so that memory stays bounded and the progress bar moves).
         progress : bool
             Show a progress bar (tqdm) on stderr.
         connect_timeout : float
             Seconds to wait for a Dask scheduler.
+        trajectories : str or Path, optional
+            Also write every trial's trajectory to this Parquet file (columns ``trial, t``, the
+            states, ``<state>_meas``, ``<input>_cmd``, ``<input>``, ``mode``), one row group per
+            batch: memory stays bounded whatever the number of trials.  In this process only.
+        log_every : int, optional
+            Trajectory samples every ``log_every`` control periods (default: the run settings').
         """
         n_tr = int(self.default_trials if trials is None else trials)
         if n_tr < 1:
@@ -291,6 +304,8 @@ class Sweep:
         nw = int(workers or os.cpu_count() or 1)
         if nw < 1:
             raise ParameterError(f"workers must be >= 1, got {nw}")
+        if trajectories is not None and executor is not None:
+            raise ParameterError("trajectories are written in this process only (executor=None)")
         X0, PAR, cols = self.sample(n_tr)
         pk = pack(self.plant, self.controller, self.run_settings, self.actuator, self.sensors,
                   self.disturbances)
@@ -298,7 +313,11 @@ class Sweep:
         args = (pk.cfg, pk.smode, pk.spar, pk.dist, pk.ckind, pk.cpar, pk.cst)
         # compile (or load from the disk cache) here first, so workers find the cache warm
         run_trials(form, X0[:1], PAR[:1], *args, self.seed)
-        b = int(batch or self.default_batch or max(1, min(2000, math.ceil(n_tr / (4 * nw)))))
+        if executor is None:
+            default_b = 2000 if trajectories is not None else 8192
+        else:
+            default_b = max(1, min(4000, math.ceil(n_tr / (4 * nw))))
+        b = int(batch or self.default_batch or default_b)
         if b < 1:
             raise ParameterError(f"batch must be >= 1, got {b}")
         starts = list(range(0, n_tr, b))
@@ -307,18 +326,21 @@ class Sweep:
         connect_s = 0.0
         t_conn = time.perf_counter()
         if executor is None:
-            from concurrent.futures import ThreadPoolExecutor, as_completed
-
-            where = f"in-process, {nw} threads"
+            where = f"in-process, {nw} numba threads"
             t0 = time.perf_counter()
-            with ThreadPoolExecutor(max_workers=nw) as pool:  # the kernels release the GIL
-                futs = {pool.submit(run_trials, form, X0[s:s + b], PAR[s:s + b], *args, self.seed + s): s
-                        for s in starts}
-                for f in as_completed(futs):
-                    s = futs[f]
-                    res = f.result()
+            writer = _TrajectoryWriter(trajectories, self, log_every) if trajectories else None
+            try:
+                for s in starts:  # one block at a time, every core on it
+                    if writer is None:
+                        res = run_trials(form, X0[s:s + b], PAR[s:s + b], *args, self.seed + s,
+                                         threads=nw)
+                    else:
+                        res = writer.run_block(X0[s:s + b], PAR[s:s + b], pk, self.seed + s, s, nw)
                     out[s:s + res.shape[0]] = res
                     bar.update(res.shape[0])
+            finally:
+                if writer is not None:
+                    writer.close()
         else:
             client, cluster, where = _dask_client(executor, nw, connect_timeout)
             connect_s = time.perf_counter() - t_conn
@@ -327,7 +349,7 @@ class Sweep:
                 from dask.distributed import as_completed as dask_completed
 
                 futs = {client.submit(run_trials, form, X0[s:s + b], PAR[s:s + b], *args,
-                                      self.seed + s, pure=False): s for s in starts}
+                                      self.seed + s, threads=1, pure=False): s for s in starts}
                 for f in dask_completed(futs):
                     s = futs[f]
                     res = f.result()
@@ -419,21 +441,100 @@ def sample_trials(sc: Any, trials: int, seed: int) -> tuple[np.ndarray, np.ndarr
     return Sweep(sc, seed=seed).sample(trials)
 
 
-def run_trials(form: str, X0, PAR, cfg, smode, spar, dist, ckind, cpar, cst, seed0: int) -> np.ndarray:
-    """Run a batch of trials in this process (the task); returns (batch, M_SIZE) metrics."""
+_KERNEL_LOCK = threading.Lock()
+
+
+def run_trials(form: str, X0, PAR, cfg, smode, spar, dist, ckind, cpar, cst, seed0: int, *,
+               threads: int | None = None) -> np.ndarray:
+    """Run a batch of trials in this process (the task); returns (batch, M_SIZE) metrics.
+
+    The struct-of-arrays kernel runs the trials in chunks of :data:`~.kernels.LANES` on
+    ``threads`` numba threads (default: numba's).  Calls from several Python threads are
+    serialized: each already uses the cores it was given.
+    """
+    import numba
+
     from .kernels import kernel_module
 
     k = kernel_module(form)
     out = np.empty((X0.shape[0], L.M_SIZE))
-    k.run_batch(np.ascontiguousarray(X0), np.ascontiguousarray(PAR), cfg, smode, spar, dist, ckind,
-                cpar, cst, seed0, out)
+    with _KERNEL_LOCK:
+        before = numba.get_num_threads()
+        if threads is not None:
+            numba.set_num_threads(max(1, min(int(threads), numba.config.NUMBA_NUM_THREADS)))
+        try:
+            k.run_batch(np.ascontiguousarray(X0), np.ascontiguousarray(PAR), cfg, smode, spar, dist,
+                        ckind, cpar, cst, seed0, out)
+        finally:
+            numba.set_num_threads(before)
     return out
+
+
+class _TrajectoryWriter:
+    """Per-trial trajectories to one Parquet file, one row group per block of trials."""
+
+    def __init__(self, path: str | Path, sw: Sweep, log_every: int | None) -> None:
+        from ..errors import require
+
+        pq = require("pyarrow.parquet", what="sweep trajectories", extra="sim")
+        self.pa = require("pyarrow", what="sweep trajectories", extra="sim")
+        self.sw = sw
+        self.every = int(log_every or sw.run_settings.log_every)
+        if self.every < 1:
+            raise ParameterError(f"log_every must be >= 1, got {self.every}")
+        names = sw.plant.state_names
+        u = sw.plant.input_names[0]
+        self.columns = ["trial", "t", *names, *(f"{s}_meas" for s in names), f"{u}_cmd", u, "mode"]
+        schema = self.pa.schema([(c, self.pa.int64() if c in ("trial", "mode") else self.pa.float64())
+                                 for c in self.columns])
+        self.writer = pq.ParquetWriter(str(path), schema)
+        self.schema = schema
+
+    def run_block(self, X0: np.ndarray, PAR: np.ndarray, pk: Any, seed0: int, first: int,
+                  threads: int) -> np.ndarray:
+        """Run one block trial by trial (logged, on ``threads`` threads); write it; its metrics."""
+        from concurrent.futures import ThreadPoolExecutor
+
+        from .kernels import kernel_module
+
+        k = kernel_module(self.sw.plant.generated.NAME)
+        cfg = pk.cfg.copy()
+        cfg[L.LOG_EVERY] = self.every
+        nsteps = int(round(self.sw.run_settings.duration / self.sw.run_settings.dt))
+        nlog_max = nsteps // self.every + 2
+        n = X0.shape[1]
+        m = np.empty((X0.shape[0], L.M_SIZE))
+
+        def one(i: int) -> tuple[int, np.ndarray]:
+            c = cfg.copy()
+            c[L.SEED] = seed0 + i
+            lt, lx, ly = np.zeros(nlog_max), np.zeros((nlog_max, n)), np.zeros((nlog_max, n))
+            lu, lm = np.zeros((nlog_max, 2)), np.zeros(nlog_max)
+            nl = k.run(X0[i].copy(), PAR[i].copy(), c, pk.smode, pk.spar, pk.dist, pk.ckind,
+                       pk.cpar, pk.cst.copy(), lt, lx, ly, lu, lm, m[i])
+            block = np.column_stack([lt[:nl], lx[:nl], ly[:nl], lu[:nl], lm[:nl]])
+            return i, block
+
+        with ThreadPoolExecutor(max_workers=threads) as pool:  # the kernel releases the GIL
+            parts = list(pool.map(one, range(X0.shape[0])))
+        trial = np.concatenate([np.full(p.shape[0], first + i) for i, p in parts])
+        data = np.concatenate([p for _, p in parts])
+        arrays = [self.pa.array(trial)] + [self.pa.array(data[:, j]) for j in range(data.shape[1] - 1)]
+        arrays.append(self.pa.array(data[:, -1].astype(np.int64)))
+        self.writer.write_table(self.pa.Table.from_arrays(arrays, schema=self.schema))
+        return m
+
+    def close(self) -> None:
+        """Finish the file."""
+        self.writer.close()
 
 
 def sweep(sc: Any, *, trials: int | None = None, workers: int | None = None,
           scheduler: str | None = None, batch: int | None = None, progress: bool = True,
-          connect_timeout: float = 5.0, client: Any = None) -> SweepResult:
+          connect_timeout: float = 5.0, client: Any = None, trajectories: str | Path | None = None,
+          log_every: int | None = None) -> SweepResult:
     """Run a scenario's ``[sweep]`` (see :class:`Sweep`): in this process unless ``scheduler``
     (``"local"`` or an address) or a Dask ``client`` is given."""
     return Sweep(sc).run(trials, executor=client if client is not None else scheduler, batch=batch,
-                         workers=workers, progress=progress, connect_timeout=connect_timeout)
+                         workers=workers, progress=progress, connect_timeout=connect_timeout,
+                         trajectories=trajectories, log_every=log_every)
