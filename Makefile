@@ -11,6 +11,10 @@ $(STAMP): pyproject.toml scripts/system-deps.sh
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install -q --upgrade pip
 	$(BIN)/python -m pip install -q -e '.[dev]'
+	# compile every plant form's simulation kernels into the on-disk cache now (a few minutes,
+	# once per change of the kernels' sources): the first simulation of a form then loads in
+	# well under a second instead of compiling for 15-45 s
+	$(BIN)/python -m pendulab.sim.kernels
 	touch $(STAMP)
 
 demo: $(STAMP)
@@ -31,6 +35,7 @@ regen: $(STAMP)
 bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_cli.py
 	$(BIN)/python benchmarks/bench_sim.py
+	$(BIN)/python benchmarks/bench_batch.py
 	$(BIN)/python benchmarks/bench_identify.py
 
 clean:

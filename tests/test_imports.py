@@ -20,6 +20,7 @@ LAYERS: list[set[str]] = [
     {"controllers", "estimation"},
     {"design", "identify"},
     {"sim"},
+    {"envs"},
     {"codegen"},
     {"live"},
     {"reproduction"},

@@ -27,7 +27,7 @@ Functions of a rendered module (``kernel_module(form)``):
 ``init(X, cfg, smode, spar, dist, CST, cst0, SST, HOLD, RNG, M, KS, seeds, mask)``
     reset the lanes where ``mask`` is true;
 ``advance(X, PAR, cfg, smode, spar, dist, ckind, cpar, CST, SST, HOLD, RNG, M, KS, UEXT, Y,
-nsteps, last, log_t, log_x, log_y, log_u, log_mode)``
+nsteps, last, split, log_t, log_x, log_y, log_u, log_mode)``
     the closed loop for ``nsteps`` control periods (``UEXT``: external commands instead of the
     controller, for the Gymnasium environments);
 ``init_chunks``, ``advance_chunks``
@@ -175,14 +175,16 @@ def init(X, cfg, smode, spar, dist, CST, cst0, SST, HOLD, RNG, M, KS, seeds, mas
 
 @njit(cache=True, error_model="numpy", nogil=True)
 def advance(X, PAR, cfg, smode, spar, dist, ckind, cpar, CST, SST, HOLD, RNG, M, KS, UEXT, Y,
-            nsteps, last, log_t, log_x, log_y, log_u, log_mode):
+            nsteps, last, split, log_t, log_x, log_y, log_u, log_mode):
     """Advance every lane from its control step KS[j] by nsteps samples (state kept in X, CST,
     SST, HOLD, RNG, M; KS[j] becomes the next step), logging lane 0 every cfg[LOG_EVERY] into
     the log arrays (size 0: no log); if `last`, step KS[j] + nsteps is the final sample
     (sensed, controlled and logged, not integrated).  A lane stops at its fall or non-finite
     state (it is then neither integrated nor measured).  UEXT of size w: these commands replace
-    the controller's.  Y[j] gets lane j's last measurement.  Returns (samples logged, lanes
-    stopped).
+    the controller's.  Y[j] gets lane j's last measurement.  With `split` (the environments'
+    step), the first sample is not measured again (Y holds its measurement) and the sample after
+    the last is measured only -- disturbances, sensors -- for the next call to control.
+    Returns (samples logged, lanes stopped).
 
     The plant is integrated with fixed-step RK4 (cfg[NSUB] steps per control period), the
     controller runs every cfg[TS] seconds with zero-order hold (and an optional one-sample
@@ -222,11 +224,12 @@ def advance(X, PAR, cfg, smode, spar, dist, ckind, cpar, CST, SST, HOLD, RNG, M,
     nlog = 0
     nstop = 0
     for s in range(nsteps + 1):
-        if s == nsteps and not last:
+        if s == nsteps and not (last or split):
             break
+        presensed = split and s == 0 and nsteps > 0
         # disturbances: state kicks ("a push") at their instant, the random input's new value
         for j in range(w):
-            if stop[j]:
+            if stop[j] or presensed:
                 continue
             t = (KS[j] + s) * Ts
             for d in range(nd):
@@ -236,7 +239,7 @@ def advance(X, PAR, cfg, smode, spar, dist, ckind, cpar, CST, SST, HOLD, RNG, M,
                                                                   or t < dist[d, 2]):
                     HOLD[H_DRAND, j] = dist[d, 3] * std_normal(RNG[j])
             U[0, j] = HOLD[H_U, j] + dist_input(t, dist, nd) + HOLD[H_DRAND, j]
-        if imu:
+        if imu and not presensed:
             rhs_lanes(X, U, PAR, XD)  # the accelerometer needs the accelerations
         # one control sample per lane: sense, control, actuate, account
         for j in range(w):
@@ -246,7 +249,10 @@ def advance(X, PAR, cfg, smode, spar, dist, ckind, cpar, CST, SST, HOLD, RNG, M,
             t = k * Ts
             for i in range(NX):
                 xs[i] = X[i, j]
-            if ideal:
+            if presensed:
+                for i in range(NX):
+                    ys[i] = Y[j, i]
+            elif ideal:
                 for i in range(NX):
                     ys[i] = xs[i]
             else:
@@ -255,6 +261,8 @@ def advance(X, PAR, cfg, smode, spar, dist, ckind, cpar, CST, SST, HOLD, RNG, M,
                 sense(xs, xds, cfg, smode, spar, SST[j], ys, RNG[j])
             for i in range(NX):
                 Y[j, i] = ys[i]
+            if split and s == nsteps:
+                continue  # measured; the next call controls this sample
             if external:
                 u_cmd = UEXT[j]
                 mode = MODE_STABILIZE
@@ -369,7 +377,7 @@ def run(x, par, cfg, smode, spar, dist, ckind, cpar, cst, log_t, log_x, log_y, l
     init(X, cfg, smode, spar, dist, CST, cst0, SST, HOLD, RNG, M, KS, seeds, mask)
     nsteps = int(np.round(cfg[T_FINAL] / cfg[TS]))
     nlog, _ = advance(X, par.reshape((par.size, 1)), cfg, smode, spar, dist, ckind, cpar, CST, SST,
-                      HOLD, RNG, M, KS, np.empty(0), np.empty((1, NX)), nsteps, True, log_t,
+                      HOLD, RNG, M, KS, np.empty(0), np.empty((1, NX)), nsteps, True, False, log_t,
                       log_x, log_y, log_u, log_mode)
     return nlog
 
@@ -384,7 +392,7 @@ def init_chunks(XB, cfg, smode, spar, dist, CSTB, cst0, SSTB, HOLDB, RNGB, MB, K
 
 @njit(cache=True, error_model="numpy", nogil=True, parallel=True)
 def advance_chunks(XB, PB, cfg, smode, spar, dist, ckind, cpar, CSTB, SSTB, HOLDB, RNGB, MB, KSB,
-                   UEXTB, YB, nsteps, last):
+                   UEXTB, YB, nsteps, last, split):
     """:func:`advance` on every chunk of (chunks, ..., LANES) arrays, chunks in parallel
     (UEXTB of shape (chunks, 0): no external commands).  Returns the lanes stopped."""
     nch = XB.shape[0]
@@ -394,7 +402,7 @@ def advance_chunks(XB, PB, cfg, smode, spar, dist, ckind, cpar, CSTB, SSTB, HOLD
     e3 = np.empty((0, 2))
     for c in prange(nch):
         _, ns = advance(XB[c], PB[c], cfg, smode, spar, dist, ckind, cpar, CSTB[c], SSTB[c],
-                        HOLDB[c], RNGB[c], MB[c], KSB[c], UEXTB[c], YB[c], nsteps, last, e, e2,
+                        HOLDB[c], RNGB[c], MB[c], KSB[c], UEXTB[c], YB[c], nsteps, last, split, e, e2,
                         e2, e3, e)
         stopped[c] = ns
     return stopped.sum()
@@ -422,7 +430,7 @@ def run_batch(X0, PAR, cfg, smode, spar, dist, ckind, cpar, cst0, seed0, out):
     init_chunks(XB, cfg, smode, spar, dist, CSTB, cst0, SSTB, HOLDB, RNGB, MB, KSB, seeds, mask)
     nsteps = int(np.round(cfg[T_FINAL] / cfg[TS]))
     advance_chunks(XB, PB, cfg, smode, spar, dist, ckind, cpar, CSTB, SSTB, HOLDB, RNGB, MB, KSB,
-                   np.empty((nch, 0)), np.empty((nch, LANES, NX)), nsteps, True)
+                   np.empty((nch, 0)), np.empty((nch, LANES, NX)), nsteps, True, False)
     out[:] = MB.transpose(0, 2, 1).reshape(nch * LANES, M_SIZE)[:ntr]
 '''
 
@@ -523,3 +531,44 @@ def kernel_module(form: str) -> ModuleType:
     spec.loader.exec_module(mod)
     _loaded[form] = mod
     return mod
+
+
+def warm(forms: tuple[str, ...] | None = None) -> dict[str, float]:
+    """Compile (or load) the kernels of every generated plant form now -- one run, one batch and
+    one environment step each -- so that the first simulation of a form after installing does
+    not pay numba's compilation (the Makefile's install step runs this).  Returns the seconds
+    per form."""
+    import time
+
+    import numpy as np
+
+    from .. import layout as L
+    from ..plants import _generated
+
+    if forms is None:
+        here = Path(str(_generated.__file__)).parent
+        forms = tuple(sorted(p.stem for p in here.glob("*.py") if not p.stem.startswith("_")))
+    out: dict[str, float] = {}
+    for form in forms:
+        t0 = time.perf_counter()
+        k = kernel_module(form)
+        gen = importlib.import_module(f"pendulab.plants._generated.{form}")
+        nx, npar = len(gen.STATES), len(gen.PARAMS)
+        cfg = np.zeros(L.CFG_SIZE)
+        cfg[L.TS], cfg[L.NSUB], cfg[L.T_FINAL], cfg[L.LOG_EVERY] = 1e-3, 1, 2e-3, 1
+        cfg[L.I_SPEED_IDX2] = cfg[L.DRIFT_IDX] = -1
+        args = (np.zeros(nx, dtype=np.int64), np.zeros((nx, L.SP_SIZE)), np.zeros((1, L.DIST_COLS)),
+                L.C_NONE, np.zeros(1))
+        par = np.ones(npar)
+        e = np.zeros(4)
+        k.run(np.zeros(nx), par, cfg, *args, np.zeros(1), e, np.zeros((4, nx)), np.zeros((4, nx)),
+              np.zeros((4, 2)), e, np.zeros(L.M_SIZE))
+        k.run_batch(np.zeros((2, nx)), np.ones((2, npar)), cfg, *args, np.zeros(1), 0,
+                    np.zeros((2, L.M_SIZE)))
+        out[form] = time.perf_counter() - t0
+    return out
+
+
+if __name__ == "__main__":  # python -m pendulab.sim.kernels: warm the cache (make's install step)
+    for f, s in warm().items():
+        print(f"pendulab kernel {f}: ready in {s:.1f} s ({cache_dir() / 'kernels'})")

@@ -1,0 +1,389 @@
+"""Gymnasium environments on pendulab's plants, stepped by the struct-of-arrays kernel.
+
+Both classes hold their environments as lanes of the compiled closed-loop engine
+(:mod:`pendulab.sim.kernels`): the agent's action is the controller's command, so it goes
+through the task's actuator model (saturation, PWM quantization, bridge drop), the plant is the
+generated dynamics integrated with RK4, and the observation is what the task's sensors measure
+(encoder quantization, finite-difference velocities, the IMU's complementary filter and noise).
+:class:`PendulabEnv` is one lane; :class:`PendulabVectorEnv` steps ``num_envs`` lanes in one
+call, chunks on every core.  Each task is a :class:`~pendulab.envs.tasks.Task`.
+
+The class docstring of :class:`PendulabEnv` is the manual (Gymnasium classic-control style).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
+
+from .. import layout as L
+from ..errors import ParameterError, require, unknown
+from .tasks import TASKS, Task
+
+gym = require("gymnasium", what="the Gymnasium environments", extra="gym")
+from gymnasium import spaces  # noqa: E402
+from gymnasium.vector import AutoresetMode, VectorEnv  # noqa: E402
+from gymnasium.vector.utils import batch_space  # noqa: E402
+
+__all__ = ["PendulabEnv", "PendulabVectorEnv"]
+
+_W, _H = 600, 400
+
+
+class _Lanes:
+    """``n`` environments as lanes of the compiled engine (chunked struct-of-arrays state)."""
+
+    def __init__(self, task: Task, n: int, params: Mapping[str, Any] | None,
+                 initial: Mapping[str, Any] | None) -> None:
+        from .._jit import require_numba
+        from ..plants.registry import get_plant
+        from ..sim.engine import RunSettings, pack
+        from ..sim.kernels import LANES, kernel_module
+        from ..sim.sweep import distribution
+
+        require_numba("the Gymnasium environments")
+        if not isinstance(n, int) or n < 1:
+            raise ParameterError(f"num_envs must be an integer >= 1, got {n!r}")
+        self.task = task
+        self.plant = p = get_plant(task.kind, preset=task.preset)
+        self.n = n
+        names = p.state_names
+        self.nx = nx = len(names)
+        self.angle = names.index(p.swing_angle[0])
+        self.base = names.index(task.base) if task.base else -1
+        self.params = {k: distribution(v, f"params.{k}") for k, v in (params or {}).items()}
+        for k in self.params:
+            if k not in p.params_type.field_names():
+                raise unknown(f"parameter of {p.kind}", k, p.params_type.field_names())
+        self.initial = {k: distribution(v, f"initial.{k}") for k, v in (initial or {}).items()}
+        for k in self.initial:
+            if k not in names:
+                raise unknown(f"state of {p.kind}", k, names)
+        run = RunSettings(dt=task.dt, duration=task.dt * task.max_episode_steps,
+                          substeps=task.substeps, angle_ref=task.angle_ref)
+        self.pk = pk = pack(p, None, run, task.actuator(), task.sensors, ())
+        self.k = kernel_module(p.generated.NAME)
+        nch = -(-n // LANES)
+        self.XB = np.zeros((nch, nx, LANES))
+        self.PB = np.tile(p.param_vector[None, :, None], (nch, 1, LANES))
+        self.CSTB = np.zeros((nch, LANES, pk.cst.size))
+        self.SSTB = np.zeros((nch, LANES, nx, L.SST_SIZE))
+        self.HOLDB = np.zeros((nch, L.H_SIZE, LANES))
+        noisy = self.k.noisy(pk.cfg, pk.smode, pk.spar, pk.dist)
+        self.RNGB = np.zeros((nch, LANES, L.RNG_SIZE if noisy else 1))
+        self.MB = np.zeros((nch, L.M_SIZE, LANES))
+        self.KSB = np.zeros((nch, LANES), dtype=np.int64)
+        self.UB = np.zeros((nch, LANES))
+        self.YB = np.zeros((nch, LANES, nx))
+        self.seeds = np.zeros((nch, LANES), dtype=np.int64)
+        self.mask = np.zeros((nch, LANES), dtype=bool)
+        self.lanes = LANES
+
+    # ------------------------------------------------------------------ state access
+    def x(self) -> np.ndarray:
+        """True states, (n, nx)."""
+        return self.XB.transpose(0, 2, 1).reshape(-1, self.nx)[: self.n]
+
+    def y(self) -> np.ndarray:
+        """Measurements, (n, nx)."""
+        return self.YB.reshape(-1, self.nx)[: self.n]
+
+    def u(self) -> np.ndarray:
+        """Input applied over the last step, (n,)."""
+        return self.HOLDB[:, L.H_U, :].reshape(-1)[: self.n]
+
+    def reset(self, which: np.ndarray, rng: np.random.Generator) -> None:
+        """Reset the environments where ``which`` (n bools): new start state, parameters and
+        noise seed drawn from ``rng``; filters and held input cleared; first measurement."""
+        idx = np.flatnonzero(which)
+        if idx.size == 0:
+            return
+        t, p = self.task, self.plant
+        c, j = divmod(idx, self.lanes)
+        x0 = np.zeros((idx.size, self.nx))
+        try:
+            x0[:] = p.equilibrium(None)[0]
+        except Exception:  # noqa: BLE001 - a plant without a default equilibrium starts at 0
+            pass
+        x0[:, self.angle] = t.start_angle
+        x0 += rng.uniform(-t.start_spread, t.start_spread, x0.shape)
+        for k, d in self.initial.items():
+            i = p.state_names.index(k)
+            x0[:, i] = d.draw(rng.random(idx.size), float(x0[:, i].mean()))
+        self.XB[c, :, j] = x0
+        if self.params:
+            base = p.params
+            gen = p.generated.PARAMS
+            U = rng.random((idx.size, len(self.params)))
+            for r in range(idx.size):
+                vals = base.replace(**{k: float(d.draw(U[r, m], float(getattr(base, k))))
+                                       for m, (k, d) in enumerate(self.params.items())}).values()
+                self.PB[c[r], :, j[r]] = [vals[nm] for nm in gen]
+        self.seeds[c, j] = rng.integers(0, 2**31, idx.size)
+        self.mask[:] = False
+        self.mask[c, j] = True
+        pk = self.pk
+        self.k.init_chunks(self.XB, pk.cfg, pk.smode, pk.spar, pk.dist, self.CSTB, pk.cst,
+                           self.SSTB, self.HOLDB, self.RNGB, self.MB, self.KSB, self.seeds,
+                           self.mask)
+        self._advance(0)  # the first measurement of every lane (the others are not stepped)
+
+    def _advance(self, nsteps: int) -> None:
+        pk = self.pk
+        if nsteps == 0:  # measure the reset lanes only: the others keep their state and Y
+            keep = (self.XB.copy(), self.SSTB.copy(), self.RNGB.copy(), self.YB.copy(),
+                    self.HOLDB.copy())
+        self.k.advance_chunks(self.XB, self.PB, pk.cfg, pk.smode, pk.spar, pk.dist, L.C_NONE,
+                              pk.cpar, self.CSTB, self.SSTB, self.HOLDB, self.RNGB, self.MB,
+                              self.KSB, self.UB, self.YB, nsteps, False, True)
+        if nsteps == 0:
+            m = ~self.mask
+            self.XB.transpose(0, 2, 1)[m] = keep[0].transpose(0, 2, 1)[m]
+            self.SSTB[m] = keep[1][m]
+            self.RNGB[m] = keep[2][m]
+            self.YB[m] = keep[3][m]
+            self.HOLDB.transpose(0, 2, 1)[m] = keep[4].transpose(0, 2, 1)[m]
+
+    def step(self, u: np.ndarray) -> None:
+        """Apply actions ``u`` (n,), commands in units of ``u_max``, for one control period;
+        then measure."""
+        self.UB.reshape(-1)[: self.n] = np.asarray(u, dtype=float) * self.task.u_max
+        self._advance(1)
+
+    # ------------------------------------------------------------------ task
+    def outcome(self) -> tuple[np.ndarray, np.ndarray]:
+        """``(reward, terminated)`` of the step just taken (module docstring of the env)."""
+        t = self.task
+        x = self.x()
+        e = np.mod(x[:, self.angle] - t.angle_ref + math.pi, 2.0 * math.pi) - math.pi
+        effort = 0.01 * (self.u() / t.u_max) ** 2
+        if t.task == "swing-up":
+            reward = 0.5 * (1.0 + np.cos(e)) - effort
+            terminated = np.zeros(self.n, dtype=bool)
+        else:
+            lim = t.angle_limit if t.angle_limit > 0 else 0.5
+            reward = 1.0 - (e / lim) ** 2 - effort
+            terminated = np.abs(e) > t.angle_limit if t.angle_limit > 0 else np.zeros(self.n, bool)
+        if self.base >= 0:
+            terminated |= np.abs(x[:, self.base]) > t.base_limit
+        terminated |= ~np.isfinite(x).all(axis=1)
+        return reward.astype(np.float32), terminated
+
+
+def _spaces(task: Task, plant: Any) -> tuple[spaces.Box, spaces.Box]:
+    n = len(plant.state_names)
+    obs = spaces.Box(-np.inf, np.inf, shape=(n,), dtype=np.float32)
+    act = spaces.Box(-1.0, 1.0, shape=(1,), dtype=np.float32)  # the command over u_max
+    return obs, act
+
+
+def _render(task: Task, plant: Any, x: np.ndarray, u: float) -> np.ndarray:
+    """An RGB frame (H, W, 3) drawn with numpy: the base, the rod, the command as a bar."""
+    img = np.full((_H, _W, 3), 255, dtype=np.uint8)
+    names = plant.state_names
+    th = float(x[names.index(plant.swing_angle[0])])
+    bx = float(x[names.index(task.render_base)]) * task.render_base_scale if task.render_base else 0.0
+    span = max(task.base_limit, 1.0) if task.base else 1.0
+    scale = _W / (2.4 * span)
+    cx = _W / 2 + bx * scale
+    cy = _H * 0.62
+    length = 0.45 * _H
+    yy, xx = np.mgrid[0:_H, 0:_W]
+
+    def segment(x0: float, y0: float, x1: float, y1: float, width: float, color: tuple) -> None:
+        dx, dy = x1 - x0, y1 - y0
+        t = np.clip(((xx - x0) * dx + (yy - y0) * dy) / max(dx * dx + dy * dy, 1e-9), 0.0, 1.0)
+        d2 = (xx - x0 - t * dx) ** 2 + (yy - y0 - t * dy) ** 2
+        img[d2 <= (width / 2) ** 2] = color
+
+    segment(0, cy + 20, _W, cy + 20, 2, (0, 0, 0))  # the track / ground
+    segment(cx - 30, cy, cx + 30, cy, 24, (60, 60, 60))  # the base
+    segment(cx, cy, cx + length * math.sin(th), cy - length * math.cos(th), 10, (202, 152, 101))
+    frac = max(-1.0, min(1.0, u / task.u_max)) if task.u_max else 0.0
+    segment(_W / 2, _H - 15, _W / 2 + frac * _W * 0.4, _H - 15, 8, (129, 132, 203))  # the command
+    return img
+
+
+class PendulabEnv(gym.Env):
+    """An inverted-pendulum task on one of pendulab's plants (the five seed presets and the
+    textbook cart-pole), with the real-hardware sensors and actuator of the task.
+
+    ## Description
+
+    The plant is pendulab's generated Lagrangian dynamics of the preset (``pendulab show``),
+    integrated with fixed-step RK4 (``substeps`` steps per control period ``dt``); the action
+    is the controller's command, which goes through the actuator model; the observation is what
+    the sensors measure.  The ids and their settings (``pendulab.envs.TASKS``):
+
+    | id | plant (preset) | dt, s | RK4 steps | u_max | sensors | episode |
+    |----|----------------|-------|-----------|-------|---------|---------|
+    | ``pendulab/CartPole-Balance-v0`` | cart-pole (CTMS) | 0.02 | 4 | 10 N | exact | 500 |
+    | ``pendulab/CartPole-SwingUp-v0`` | cart-pole | 0.02 | 4 | 10 N | exact | 1000 |
+    | ``pendulab/Furuta-Balance-v0`` | ``furuta/srv02-high-gear`` | 0.005 | 5 | 12 V, 10-bit PWM | 600-ppr encoders, 004's velocity smoothing | 1000 |
+    | ``pendulab/Furuta-SwingUp-v0`` | same | 0.005 | 5 | same | same | 2000 |
+    | ``pendulab/ReactionWheel-Balance-v0`` | ``reaction-wheel/bike-disc`` | 0.002 | 2 | 10.06 V | 2000-count encoder, FD velocity | 2500 |
+    | ``pendulab/ReactionWheel-SwingUp-v0`` | same | 0.002 | 2 | same | same | 5000 |
+    | ``pendulab/Drone-Balance-v0`` | ``two-wheeled/drone`` | 0.005 | 20 | 10.8 V, 8-bit, 0.5 V drop | Hall encoder, IMU + complementary filter, gyro | 1000 |
+    | ``pendulab/VerticalChassis-Balance-v0`` | ``two-wheeled/vertical-chassis`` | 0.005 | 2 | 6.96 V, 8-bit | IMU + complementary filter | 1000 |
+    | ``pendulab/Crane-Damping-v0`` | ``crane/printer-rail`` | 0.025 | 5 | 5 N | 1000-ppr encoder | 400 |
+
+    The two-wheeled robots have no swing-up task (their body meets the ground beyond ±90°,
+    which the model does not contain).
+
+    ## Action Space
+
+    ``Box(-1, 1, (1,), float32)``: the command as a fraction of ``u_max`` (the plant input's
+    unit, N or V, in the table).  The actuator saturates it at ``u_max`` (an action beyond ±1
+    is clipped there) and quantizes / drops it as in the table.
+
+    ## Observation Space
+
+    ``Box(-inf, inf, (n,), float32)`` (velocities have no bound, hence Gymnasium's checker notes
+    the infinite bounds): one measurement per state, in the plant's state order
+    and SI units (``PendulabEnv(...).unwrapped.state_names``), e.g. for the cart-pole
+
+    | index | name | unit | range |
+    |-------|------|------|-------|
+    | 0 | ``x`` cart position | m | ±2.4 before termination |
+    | 1 | ``x_dot`` cart velocity | m/s | unbounded |
+    | 2 | ``theta`` pendulum angle from upright | rad | ±0.21 (balance) |
+    | 3 | ``theta_dot`` | rad/s | unbounded |
+
+    A state without a sensor in the task is measured exactly; an encoder quantizes, a
+    finite-difference sensor differentiates the encoder, the IMU's estimate lags and drifts.
+
+    ## Rewards
+
+    With ``e`` the wrapped pendulum angle error (from upright; from hanging for the crane) and
+    ``u`` the applied input: balance and damping ``r = 1 - (e/limit)² - 0.01 (u/u_max)²``
+    (``limit`` 0.5 rad for the crane); swing-up ``r = (1 + cos e)/2 - 0.01 (u/u_max)²``.
+
+    ## Starting State
+
+    Every state uniform in ±0.05 about the equilibrium, the pendulum angle about upright
+    (balance), hanging (swing-up) or ±0.3 rad about hanging (crane).  ``initial={"theta":
+    pl.Uniform(-0.2, 0.2)}`` replaces a state's start; ``params={"m": pl.ScaleUniform(0.8,
+    1.2)}`` draws plant parameters at every reset (domain randomization, the distributions of
+    :class:`pendulab.Sweep`, or their TOML form ``{"scale_uniform": [0.8, 1.2]}``).
+
+    ## Episode End
+
+    Terminated when ``|e|`` exceeds the balance limit (0.21 rad cart-pole, 0.5 rad Furuta and
+    reaction wheel, 0.8 rad two-wheeled), when the cart leaves its track (``|x| > 2.4`` m;
+    crane ``0.5`` m) or when the state is no longer finite; truncated after the episode length
+    of the table (``max_episode_steps``).
+
+    ## Arguments
+
+    ``gymnasium.make("pendulab/Furuta-SwingUp-v0", render_mode="rgb_array", params=...,
+    initial=...)``; ``gymnasium.make_vec(id, num_envs=N, vectorization_mode="vector_entry_point")``
+    gives :class:`PendulabVectorEnv` (the struct-of-arrays kernel, autoreset next step).
+
+    ## Version History
+
+    * v0: initial version.
+    """
+
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 50}
+
+    def __init__(self, task: str = "pendulab/CartPole-Balance-v0", render_mode: str | None = None,
+                 params: Mapping[str, Any] | None = None,
+                 initial: Mapping[str, Any] | None = None) -> None:
+        if task not in TASKS:
+            raise unknown("pendulab environment", task, tuple(TASKS))
+        if render_mode not in (None, "rgb_array"):
+            raise ParameterError(f"render_mode: expected None or 'rgb_array', got {render_mode!r}")
+        self.task = TASKS[task]
+        self._lanes = _Lanes(self.task, 1, params, initial)
+        self.plant = self._lanes.plant
+        self.state_names = self.plant.state_names
+        self.observation_space, self.action_space = _spaces(self.task, self.plant)
+        self.render_mode = render_mode
+        self.metadata = dict(self.metadata, render_fps=round(1.0 / self.task.dt))
+
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        """New episode: start state, parameters and sensor-noise seed from ``seed``."""
+        super().reset(seed=seed)
+        self._lanes.reset(np.ones(1, dtype=bool), self.np_random)
+        return self._lanes.y()[0].astype(np.float32), {"state": self._lanes.x()[0].copy()}
+
+    def step(self, action):
+        """Apply ``action`` for one control period."""
+        a = np.asarray(action, dtype=float).reshape(-1)
+        if a.size != 1:
+            raise ParameterError(f"action: expected one value, got {a.size}")
+        self._lanes.step(a)
+        reward, terminated = self._lanes.outcome()
+        return (self._lanes.y()[0].astype(np.float32), float(reward[0]), bool(terminated[0]), False,
+                {"state": self._lanes.x()[0].copy(), "u": float(self._lanes.u()[0])})
+
+    def render(self):
+        """An RGB array (``render_mode="rgb_array"``), else None."""
+        if self.render_mode != "rgb_array":
+            return None
+        return _render(self.task, self.plant, self._lanes.x()[0], float(self._lanes.u()[0]))
+
+
+class PendulabVectorEnv(VectorEnv):
+    """``num_envs`` copies of a :class:`PendulabEnv` task stepped together by the compiled
+    struct-of-arrays kernel (chunks of environments on every core), with next-step autoreset:
+    the step after an episode ends returns the new episode's first observation, reward 0 and
+    ``terminated = truncated = False`` (Gymnasium's ``AutoresetMode.NEXT_STEP``)."""
+
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 50,
+                "autoreset_mode": AutoresetMode.NEXT_STEP}
+
+    def __init__(self, task: str = "pendulab/CartPole-Balance-v0", num_envs: int = 1,
+                 max_episode_steps: int | None = None, render_mode: str | None = None,
+                 params: Mapping[str, Any] | None = None,
+                 initial: Mapping[str, Any] | None = None) -> None:
+        if task not in TASKS:
+            raise unknown("pendulab environment", task, tuple(TASKS))
+        if render_mode not in (None, "rgb_array"):
+            raise ParameterError(f"render_mode: expected None or 'rgb_array', got {render_mode!r}")
+        self.task = TASKS[task]
+        self.num_envs = num_envs
+        self._lanes = _Lanes(self.task, num_envs, params, initial)
+        self.plant = self._lanes.plant
+        self.state_names = self.plant.state_names
+        self.max_episode_steps = int(max_episode_steps or self.task.max_episode_steps)
+        self.single_observation_space, self.single_action_space = _spaces(self.task, self.plant)
+        self.observation_space = batch_space(self.single_observation_space, num_envs)
+        self.action_space = batch_space(self.single_action_space, num_envs)
+        self.render_mode = render_mode
+        self.steps = np.zeros(num_envs, dtype=np.int64)
+        self.prev_done = np.zeros(num_envs, dtype=bool)
+
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        """Reset every environment."""
+        super().reset(seed=seed)
+        self._lanes.reset(np.ones(self.num_envs, dtype=bool), self.np_random)
+        self.steps[:] = 0
+        self.prev_done[:] = False
+        return self._lanes.y().astype(np.float32), {}
+
+    def step(self, actions):
+        """One control period of every environment (those that ended last step restart)."""
+        a = np.asarray(actions, dtype=float).reshape(self.num_envs)
+        self._lanes.step(a)
+        self.steps += 1
+        reward, terminated = self._lanes.outcome()
+        truncated = self.steps >= self.max_episode_steps
+        done = self.prev_done
+        if done.any():  # autoreset (next step): these lanes restart instead
+            self._lanes.reset(done, self.np_random)
+            self.steps[done] = 0
+            reward[done] = 0.0
+            terminated[done] = False
+            truncated[done] = False
+        self.prev_done = terminated | truncated
+        return self._lanes.y().astype(np.float32), reward, terminated, truncated, {}
+
+    def render(self):
+        """The first environment's frame (``render_mode="rgb_array"``)."""
+        if self.render_mode != "rgb_array":
+            return None
+        return _render(self.task, self.plant, self._lanes.x()[0], float(self._lanes.u()[0]))

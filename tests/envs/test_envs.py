@@ -1,0 +1,110 @@
+"""Gymnasium environments: check_env for every id, the vector env is the id's vector entry point
+and equals the single env lane by lane, autoreset, domain randomization, rendering."""
+
+from __future__ import annotations
+
+import warnings
+
+import numpy as np
+import pytest
+
+gym = pytest.importorskip("gymnasium")
+pytest.importorskip("numba")
+
+import pendulab as pl  # noqa: E402
+import pendulab.envs as envs  # noqa: E402
+from pendulab.envs.pendulum import PendulabEnv, PendulabVectorEnv  # noqa: E402
+
+
+@pytest.mark.parametrize("tid", list(envs.TASKS))
+def test_check_env_passes_and_vector_entry_point(tid):
+    from gymnasium.utils.env_checker import check_env
+
+    env = gym.make(tid, render_mode="rgb_array")
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        check_env(env.unwrapped)
+    other = [str(w.message) for w in caught if "infinity" not in str(w.message)]
+    assert not other, other  # only the note on the velocities' infinite bounds
+    frame = env.unwrapped.render()
+    assert frame.shape == (400, 600, 3) and frame.dtype == np.uint8 and frame.min() < 255
+    v = gym.make_vec(tid, num_envs=3, vectorization_mode="vector_entry_point")
+    assert isinstance(v.unwrapped, PendulabVectorEnv)
+    obs, _ = v.reset(seed=2)
+    assert obs.shape == (3, len(env.unwrapped.state_names)) and obs.dtype == np.float32
+    obs, r, te, tr, _ = v.step(np.zeros((3, 1), dtype=np.float32))
+    assert v.observation_space.contains(obs) and r.shape == (3,)
+
+
+def test_vector_lanes_equal_single_environments():
+    """With the same seeds, lane i of the vector env is the single env: same observations
+    (sensor noise included) and rewards, step by step."""
+    tid = "pendulab/Drone-Balance-v0"  # IMU noise, encoder, PWM, bridge drop
+    v = PendulabVectorEnv(tid, num_envs=2)
+    v.reset(seed=5)
+    singles = []
+    for i in range(2):
+        e = PendulabEnv(tid)
+        e.reset(seed=0)
+        lanes = e._lanes
+        for name in ("XB", "PB", "CSTB", "SSTB", "HOLDB", "RNGB", "KSB", "YB"):
+            getattr(lanes, name)[0, ..., 0] = getattr(v._lanes, name)[0, ..., i] \
+                if getattr(lanes, name).ndim == getattr(v._lanes, name).ndim else 0
+        singles.append(e)
+    rng = np.random.default_rng(0)
+    for _ in range(40):
+        a = rng.uniform(-0.3, 0.3, 2)
+        ov, rv, *_ = v.step(a)
+        for i, e in enumerate(singles):
+            o, r, *_ = e.step([a[i]])
+            np.testing.assert_array_equal(o, ov[i])
+            assert r == pytest.approx(float(rv[i]), abs=0)
+
+
+def test_autoreset_next_step_and_truncation():
+    v = PendulabVectorEnv("pendulab/CartPole-Balance-v0", num_envs=4, max_episode_steps=30)
+    v.reset(seed=1)
+    push = np.array([1.0, -1.0, 0.0, 0.0])  # the first two fall, the last two time out
+    ends = []
+    for k in range(40):
+        obs, r, te, tr, _ = v.step(push if k < 25 else np.zeros(4))
+        ends.append((te.copy(), tr.copy(), r.copy(), obs.copy()))
+    te_any = np.array([e[0] for e in ends])
+    first = np.argmax(te_any[:, 0])
+    assert te_any[:, :2].any(axis=0).all()
+    after = ends[first + 1]  # the step after the end: a new episode's first observation
+    assert after[2][0] == 0.0 and not after[0][0] and abs(after[3][0, 2]) <= 0.05 + 1e-6
+    tr_any = np.array([e[1] for e in ends])
+    assert tr_any[29, 2:].all()
+
+
+def test_domain_randomization_from_sweep_distributions():
+    v = PendulabVectorEnv("pendulab/CartPole-Balance-v0", num_envs=64,
+                          params={"m": pl.ScaleUniform(0.5, 1.5)},
+                          initial={"theta": {"uniform": [-0.1, 0.1]}})
+    obs, _ = v.reset(seed=3)
+    m = v._lanes.PB.transpose(0, 2, 1).reshape(-1, v._lanes.PB.shape[1])[:64, 1]
+    nominal = v.plant.params.m
+    assert 0.5 * nominal <= m.min() < 0.7 * nominal and 1.3 * nominal < m.max() <= 1.5 * nominal
+    assert np.abs(obs[:, 2]).max() <= 0.1 and np.abs(obs[:, 2]).max() > 0.08
+    from pendulab.errors import UnknownNameError
+
+    with pytest.raises(UnknownNameError, match="did you mean 'm'"):
+        PendulabVectorEnv("pendulab/CartPole-Balance-v0", params={"mass": pl.Uniform(0, 1)})
+
+
+def test_reference_swingup_design_drives_the_environment():
+    """pl.swingup's supervisor, fed the environment's observations, swings the reaction wheel up
+    and holds it: the action path, the sensors and the rewards are those of the simulator."""
+    env = PendulabEnv("pendulab/ReactionWheel-SwingUp-v0")
+    p = env.plant
+    sys = p.linearize()
+    d = pl.dlqr(sys, Q=[100, 1, 0.01], R=1, dt=env.task.dt)
+    ctrl = pl.swingup(p, d, law="energy", k=200.0, u_max=10.06, on=0.2, off=0.35).controller()
+    ctrl.bind(p.state_names)
+    obs, _ = env.reset(seed=0)
+    rewards = []
+    for _ in range(4000):
+        obs, r, te, tr, _ = env.step([ctrl.step(obs.astype(float)) / env.task.u_max])
+        rewards.append(r)
+    assert not te and np.mean(rewards[-500:]) > 0.95
