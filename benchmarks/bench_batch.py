@@ -41,7 +41,6 @@ def hand_soa(X0, PAR, K, umax, Ts, nsteps, alim, out):
         w = min(LANES, ntr - a)
         x = np.empty((4, w))
         k = np.empty((4, 4, w))
-        t = np.empty((4, w))
         p = PAR[:, a:a + w].copy()
         for i in range(4):
             for j in range(w):
@@ -64,9 +63,8 @@ def hand_soa(X0, PAR, K, umax, Ts, nsteps, alim, out):
                 h = 0.0 if st == 0 else (Ts if st == 3 else 0.5 * Ts)
                 for j in range(w):
                     if st == 0:
-                        s0, s1, s2, s3 = x[0, j], x[1, j], x[2, j], x[3, j]
+                        s1, s2, s3 = x[1, j], x[2, j], x[3, j]
                     else:
-                        s0 = x[0, j] + h * k[st - 1, 0, j]
                         s1 = x[1, j] + h * k[st - 1, 1, j]
                         s2 = x[2, j] + h * k[st - 1, 2, j]
                         s3 = x[3, j] + h * k[st - 1, 3, j]

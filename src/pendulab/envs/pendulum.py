@@ -23,7 +23,8 @@ from .. import layout as L
 from ..errors import ParameterError, require, unknown
 from .tasks import TASKS, Task
 
-gym = require("gymnasium", what="the Gymnasium environments", extra="gym")
+require("gymnasium", what="the Gymnasium environments", extra="gym")
+import gymnasium as gym  # noqa: E402
 from gymnasium import spaces  # noqa: E402
 from gymnasium.vector import AutoresetMode, VectorEnv  # noqa: E402
 from gymnasium.vector.utils import batch_space  # noqa: E402
@@ -79,8 +80,14 @@ class _Lanes:
         self.UB = np.zeros((nch, LANES))
         self.YB = np.zeros((nch, LANES, nx))
         self.seeds = np.zeros((nch, LANES), dtype=np.int64)
-        self.mask = np.zeros((nch, LANES), dtype=bool)
+        self.mask = np.ones((nch, LANES), dtype=bool)
         self.lanes = LANES
+        # every lane, the padding of the last chunk included, starts with a valid state and a
+        # seeded noise generator (an all-zero Mersenne Twister state never yields a normal)
+        self.seeds[:] = np.arange(nch * LANES).reshape(nch, LANES)
+        self.k.init_chunks(self.XB, pk.cfg, pk.smode, pk.spar, pk.dist, self.CSTB, pk.cst,
+                           self.SSTB, self.HOLDB, self.RNGB, self.MB, self.KSB, self.seeds,
+                           self.mask)
 
     # ------------------------------------------------------------------ state access
     def x(self) -> np.ndarray:
@@ -218,17 +225,21 @@ class PendulabEnv(gym.Env):
     is the controller's command, which goes through the actuator model; the observation is what
     the sensors measure.  The ids and their settings (``pendulab.envs.TASKS``):
 
-    | id | plant (preset) | dt, s | RK4 steps | u_max | sensors | episode |
-    |----|----------------|-------|-----------|-------|---------|---------|
-    | ``pendulab/CartPole-Balance-v0`` | cart-pole (CTMS) | 0.02 | 4 | 10 N | exact | 500 |
-    | ``pendulab/CartPole-SwingUp-v0`` | cart-pole | 0.02 | 4 | 10 N | exact | 1000 |
-    | ``pendulab/Furuta-Balance-v0`` | ``furuta/srv02-high-gear`` | 0.005 | 5 | 12 V, 10-bit PWM | 600-ppr encoders, 004's velocity smoothing | 1000 |
-    | ``pendulab/Furuta-SwingUp-v0`` | same | 0.005 | 5 | same | same | 2000 |
-    | ``pendulab/ReactionWheel-Balance-v0`` | ``reaction-wheel/bike-disc`` | 0.002 | 2 | 10.06 V | 2000-count encoder, FD velocity | 2500 |
-    | ``pendulab/ReactionWheel-SwingUp-v0`` | same | 0.002 | 2 | same | same | 5000 |
-    | ``pendulab/Drone-Balance-v0`` | ``two-wheeled/drone`` | 0.005 | 20 | 10.8 V, 8-bit, 0.5 V drop | Hall encoder, IMU + complementary filter, gyro | 1000 |
-    | ``pendulab/VerticalChassis-Balance-v0`` | ``two-wheeled/vertical-chassis`` | 0.005 | 2 | 6.96 V, 8-bit | IMU + complementary filter | 1000 |
-    | ``pendulab/Crane-Damping-v0`` | ``crane/printer-rail`` | 0.025 | 5 | 5 N | 1000-ppr encoder | 400 |
+    | id (``pendulab/...-v0``) | preset | dt, s | RK4 | u_max | sensors | steps |
+    |----|----|----|----|----|----|----|
+    | ``CartPole-Balance`` | (CTMS cart-pole) | 0.02 | 4 | 10 N | exact | 500 |
+    | ``CartPole-SwingUp`` | (CTMS cart-pole) | 0.02 | 4 | 10 N | exact | 1000 |
+    | ``Furuta-Balance`` | ``furuta/srv02-high-gear`` | 0.005 | 5 | 12 V, PWM 10 bit | [1] | 1000 |
+    | ``Furuta-SwingUp`` | ``furuta/srv02-high-gear`` | 0.005 | 5 | 12 V, PWM 10 bit | [1] | 2000 |
+    | ``ReactionWheel-Balance`` | ``reaction-wheel/bike-disc`` | 0.002 | 2 | 10.06 V | [2] | 2500 |
+    | ``ReactionWheel-SwingUp`` | ``reaction-wheel/bike-disc`` | 0.002 | 2 | 10.06 V | [2] | 5000 |
+    | ``Drone-Balance`` | ``two-wheeled/drone`` | 0.005 | 20 | 10.8 V, 8 bit, 0.5 V drop | [3] | 1000 |
+    | ``VerticalChassis-Balance`` | ``two-wheeled/vertical-chassis`` | 0.005 | 2 | 6.96 V 8 bit | [4] | 1000 |
+    | ``Crane-Damping`` | ``crane/printer-rail`` | 0.025 | 5 | 5 N | 1000-ppr encoder | 400 |
+
+    [1] 600-ppr encoders and 004's velocity smoothing; [2] 2000-count encoder, finite-difference
+    velocity; [3] Hall encoder, IMU + complementary filter (noise, gyro bias), gyro; [4] IMU +
+    complementary filter.
 
     The two-wheeled robots have no swing-up task (their body meets the ground beyond ±90°,
     which the model does not contain).

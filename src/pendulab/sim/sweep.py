@@ -461,7 +461,7 @@ def run_trials(form: str, X0, PAR, cfg, smode, spar, dist, ckind, cpar, cst, see
     with _KERNEL_LOCK:
         before = numba.get_num_threads()
         if threads is not None:
-            numba.set_num_threads(max(1, min(int(threads), numba.config.NUMBA_NUM_THREADS)))
+            numba.set_num_threads(max(1, min(int(threads), numba.config.NUMBA_NUM_THREADS)))  # type: ignore[attr-defined]
         try:
             k.run_batch(np.ascontiguousarray(X0), np.ascontiguousarray(PAR), cfg, smode, spar, dist,
                         ckind, cpar, cst, seed0, out)
