@@ -84,6 +84,9 @@ def reference(spec, X, XD) -> np.ndarray:
     ``u_cmd u pwm saturated mode y...``."""
     from pendulab.controllers._kernels import controller_step
     from pendulab.sim._engine import actuate, sense
+    from pendulab.sim._random import new_state
+
+    rng = new_state(0)  # the harness runs without noise; the generator is only passed along
 
     n = len(spec.state_names)
     cfg = spec.cfg.copy()
@@ -95,7 +98,7 @@ def reference(spec, X, XD) -> np.ndarray:
     umax, bits = cfg[L.U_MAX], cfg[L.PWM_BITS]
     for x, xd in zip(X, XD, strict=True):
         y = np.zeros(n)
-        sense(np.asarray(x, float), np.asarray(xd, float), cfg, spec.smode, spec.spar, sst, y)
+        sense(np.asarray(x, float), np.asarray(xd, float), cfg, spec.smode, spec.spar, sst, y, rng)
         u, mode = controller_step(spec.ckind, spec.cpar, cst, y, spec.dt)
         v, sat = actuate(u, cfg)
         pwm = float(np.round(v / umax * (2.0**bits - 1.0))) if bits > 0 else 0.0

@@ -58,6 +58,7 @@ from ..layout import (
     U_MAX,
     V_DROP,
 )
+from ._random import std_normal
 
 
 @kernel(inline=True)
@@ -92,7 +93,7 @@ def actuate(u: float, cfg: np.ndarray) -> tuple[float, bool]:
 @kernel(inline=True)
 def sense(
     x: np.ndarray, xdot: np.ndarray, cfg: np.ndarray, mode: np.ndarray, spar: np.ndarray, sst: np.ndarray,
-    y: np.ndarray,
+    y: np.ndarray, rng: np.ndarray,
 ) -> None:
     """Measurements of the state ``x`` into ``y`` (one control sample).
 
@@ -110,12 +111,12 @@ def sense(
                 v = np.round(v / q) * q
             v += spar[i, SP_OFFSET]  # the zero calibration's error (0: exact)
             if spar[i, SP_STD] > 0.0:
-                v += spar[i, SP_STD] * np.random.standard_normal()
+                v += spar[i, SP_STD] * std_normal(rng)
             y[i] = v
         elif m == SENS_GYRO:
             y[i] = x[i] + cfg[IMU_GYRO_BIAS] - cfg[IMU_BIAS_COMP]
             if cfg[IMU_GYRO_STD] > 0.0:
-                y[i] += cfg[IMU_GYRO_STD] * np.random.standard_normal()
+                y[i] += cfg[IMU_GYRO_STD] * std_normal(rng)
         elif m == 0:
             y[i] = x[i]
     for i in range(n):
@@ -129,11 +130,11 @@ def sense(
             ff, fu = imu_specific_force(x[int(cfg[IMU_THETA])], x[thdi], xdot[thdi], ab, cfg[IMU_D],
                                         cfg[IMU_G])
             if cfg[IMU_ACC_STD] > 0.0:
-                ff += cfg[IMU_ACC_STD] * np.random.standard_normal()
-                fu += cfg[IMU_ACC_STD] * np.random.standard_normal()
+                ff += cfg[IMU_ACC_STD] * std_normal(rng)
+                fu += cfg[IMU_ACC_STD] * std_normal(rng)
             gyro = x[thdi] + cfg[IMU_GYRO_BIAS] - cfg[IMU_BIAS_COMP]
             if cfg[IMU_GYRO_STD] > 0.0:
-                gyro += cfg[IMU_GYRO_STD] * np.random.standard_normal()
+                gyro += cfg[IMU_GYRO_STD] * std_normal(rng)
             if sst[i, CF_STARTED] == 0.0 and cfg[IMU_HAS_X0] != 0.0:  # the firmware's initial estimate
                 sst[i, CF_X] = cfg[IMU_X0]
                 sst[i, CF_STARTED] = 1.0
