@@ -68,6 +68,18 @@ def _cases():
         "falls at the angle limit": dict(
             plant=cp, ctrl=StateFeedback([0.0, 0.0, 80.0, 1.0], DT),
             run=RunSettings(dt=DT, duration=0.3, angle_limit=0.3)),
+        "firmware PID options, output disturbances, IMU quirks, dead-zone offset": dict(
+            plant=cp, ctrl=PID(Kp=40.0, Ki=5.0, Kd=0.2, dt=DT, output="theta",
+                               error_scale=57.29577951308232, output_scale=0.05, dt_scale=1000.0,
+                               i_clamp=30.0, d_clamp=400.0, i_band=8.0, e_dead=0.5, u_dead=0.8,
+                               dt_quantum=7e-4, bumpless=False, anti_windup=False),
+            sens=(IMU(theta="theta", theta_dot="theta_dot", base_velocity="x_dot", d=0.1, T=0.3,
+                      angle_offset=0.02, increment_offset=1e-4, increment_scale=2.0, theta0=0.0,
+                      acc_noise=0.01), Encoder(state="x", ppr=7, quadrature=1, calibrated_at=0.05)),
+            dist=(Disturbance("pulse", t0=0.05, t1=0.06, amplitude=0.1, on="output", state="theta"),
+                  Disturbance("sine", t0=0.0, amplitude=0.02, frequency=5.0, on="output",
+                              state="theta")),
+            act=Actuator(u_max=9.0, dead_zone_offset=0.5, pwm_bits=10)),
         "swing-up supervisor, current limit": dict(
             plant=rw, ctrl=sup, x0=[3.1, 0.0, 0.0],
             act=Actuator(u_max=10.06, current_limit=2.0, motor_R=1.66, motor_ke=0.094,

@@ -217,3 +217,24 @@ def test_random_disturbance_is_seeded(plant, K):
                  disturbances=d)
     np.testing.assert_array_equal(a.x, b.x)
     assert np.max(np.abs(a.x - c.x)) > 1e-6
+
+
+def test_output_disturbance_is_added_to_the_measurement_only(plant, K):
+    """000's Simulink disturbances act on the measured angle: y - x is the disturbance signal
+    (a pulse, then a sine), the plant input is not disturbed directly."""
+    import math
+
+    from pendulab.sim.engine import Disturbance
+
+    dists = [Disturbance("pulse", t0=0.1, t1=0.12, amplitude=0.26, on="output", state="theta"),
+             Disturbance("sine", t0=0.2, t1=0.4, amplitude=0.05, frequency=2.0, on="output",
+                         state="theta")]
+    r = simulate(plant, StateFeedback(K, 1e-3), [0, 0, 0.0, 0], run=RunSettings(dt=1e-3, duration=0.5),
+                 disturbances=dists)
+    th = plant.state_names.index("theta")
+    want = np.where((r.t >= 0.1) & (r.t < 0.12), 0.26, 0.0)
+    want += np.where((r.t >= 0.2) & (r.t < 0.4), 0.05 * np.sin(2 * math.pi * 2.0 * (r.t - 0.2)), 0.0)
+    np.testing.assert_allclose(r.y[:, th] - r.x[:, th], want, atol=1e-12)
+    assert np.abs(r.x[:, th]).max() > 1e-3  # the loop reacted to the fake angle
+    with pytest.raises(ParameterError, match="measured state"):
+        Disturbance("sine", amplitude=1.0, on="output")
