@@ -13,7 +13,7 @@ SRC = Path(__file__).parents[1] / "src" / "pendulab"
 #: the layers, lowest first; a package may import its own modules and those of lower layers only
 LAYERS: list[set[str]] = [
     {"errors"},
-    {"layout", "_jit", "_arrays", "lti"},
+    {"layout", "_jit", "_arrays", "lti", "sampling"},
     {"records"},
     {"plants"},
     {"analysis"},

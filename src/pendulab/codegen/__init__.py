@@ -203,7 +203,7 @@ def generate_loop(*, name: str, plant: Plant, controller: Controller | None, dt:
         from scipy.signal import cont2discrete
 
         Phi, Gam, *_ = cont2discrete((A, B, np.eye(A.shape[0]), np.zeros((A.shape[0], 1))), dt, "zoh")
-        from ..analysis.sampling import sample_time_check
+        from ..sampling import sample_time_check
 
         st = sample_time_check(A, dt)
         chk["sample_time"] = {"fastest_unstable_pole": st.fastest_unstable_pole,

@@ -6,7 +6,7 @@
   eq. 53 with); the poles are compared with the exact ones.  A pole that leaves the unit circle,
   or moves by more than ``tol`` relative to its own continuous-time value
   ``s = ln(z)/dt`` (absolute ``|dz| > tol`` for poles near z = 0), is reported.
-* **Sample time.**  :func:`pendulab.analysis.sampling.sample_time_check`, the rule the simulator
+* **Sample time.**  :func:`pendulab.sampling.sample_time_check`, the rule the simulator
   and the design functions apply.
 """
 

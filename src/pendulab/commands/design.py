@@ -210,7 +210,7 @@ def _state_feedback(args: argparse.Namespace, sys: Any, method: str) -> dict[str
         if key in s:
             out[key] = s[key]
     if method != "dlqr" and dt is not None:  # the continuous gain run sampled at dt
-        from ..analysis.sampling import warn_sample_time
+        from ..sampling import warn_sample_time
 
         out["dt"] = dt
         out["sample_time"] = warn_sample_time(np.asarray(ss.A, dtype=float), dt, stacklevel=2).as_dict()

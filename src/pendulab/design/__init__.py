@@ -8,33 +8,43 @@ of :mod:`pendulab.controllers` (``StateFeedbackDesign`` -> ``StateFeedback``, ``
 
 from __future__ import annotations
 
+from typing import Any
+
+# these three share their name with their module: imported at once (they are light), so that
+# the package attribute is the function, not the submodule
 from .discretize import METHODS, discretize
-from .pid import PIDDesign, PIDGains, closed_loop_poles, phillips_harbor, pid_analytic, pid_spec, pid_tune
-from .rst import (
-    RSTDesign,
-    closed_loop_polynomial,
-    desired_polynomial,
-    polynomial_roots,
-    rst_from_continuous,
-    rst_place,
-    solve_diophantine,
-    sylvester_matrix,
-)
-from .statefeedback import (
-    StateFeedbackDesign,
-    acker,
-    controllability_matrix,
-    dlqr,
-    kalman_gain,
-    lqr,
-    lqr_integral,
-    observability_matrix,
-    observer_place,
-    place,
-    reference_gain,
-)
 from .summary import summary
 from .swingup import SwingUpDesign, swingup
+
+_EXPORTS: dict[str, str] = {
+    "PIDDesign": "pid",
+    "PIDGains": "pid",
+    "closed_loop_poles": "pid",
+    "phillips_harbor": "pid",
+    "pid_analytic": "pid",
+    "pid_spec": "pid",
+    "pid_tune": "pid",
+    "RSTDesign": "rst",
+    "closed_loop_polynomial": "rst",
+    "desired_polynomial": "rst",
+    "polynomial_roots": "rst",
+    "rst_from_continuous": "rst",
+    "rst_place": "rst",
+    "solve_diophantine": "rst",
+    "sylvester_matrix": "rst",
+    "StateFeedbackDesign": "statefeedback",
+    "acker": "statefeedback",
+    "controllability_matrix": "statefeedback",
+    "dlqr": "statefeedback",
+    "kalman_gain": "statefeedback",
+    "lqr": "statefeedback",
+    "lqr_integral": "statefeedback",
+    "observability_matrix": "statefeedback",
+    "observer_place": "statefeedback",
+    "place": "statefeedback",
+    "reference_gain": "statefeedback",
+}
+
 
 __all__ = [
     "PIDGains",
@@ -69,3 +79,19 @@ __all__ = [
     "discretize",
     "METHODS",
 ]
+
+
+def __getattr__(name: str) -> Any:  # lazy: importing pendulab.design.swingup stays cheap
+    try:
+        mod = _EXPORTS[name]
+    except KeyError:
+        raise AttributeError(f"module 'pendulab.design' has no attribute {name!r}") from None
+    import importlib
+
+    value = getattr(importlib.import_module(f"{__name__}.{mod}"), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(__all__)

@@ -29,10 +29,29 @@ from ..errors import ParameterError, unknown
 if TYPE_CHECKING:
     import control
 
-__all__ = ["DiscretizationMethod", "discretize", "METHODS"]
+__all__ = ["DiscretizationMethod", "discretize", "zoh", "METHODS"]
 
 DiscretizationMethod = Literal["zoh", "foh", "tustin", "forward", "backward"]
 METHODS: tuple[str, ...] = ("zoh", "foh", "tustin", "forward", "backward")
+
+
+def zoh(A: Any, B: Any, dt: float) -> tuple[np.ndarray, np.ndarray]:
+    """Zero-order-hold matrices ``(Ad, Bd)`` of ``dx = A x + B u`` at period ``dt`` (numpy and
+    scipy.linalg only: the scenario loader designs with it without importing python-control).
+
+    .. math:: \\exp\\left(\begin{bmatrix} A & B \\ 0 & 0 \\end{bmatrix} T\right)
+              = \begin{bmatrix} A_d & B_d \\ 0 & I \\end{bmatrix}
+    """
+    from scipy.linalg import expm
+
+    A = np.atleast_2d(np.asarray(A, dtype=float))
+    B = np.asarray(B, dtype=float).reshape(A.shape[0], -1)
+    n, m = B.shape
+    M = np.zeros((n + m, n + m))
+    M[:n, :n] = A
+    M[:n, n:] = B
+    E = expm(M * float(dt))
+    return E[:n, :n], E[:n, n:]
 
 
 def discretize(
@@ -76,11 +95,11 @@ def discretize(
     ss = to_statespace(sys)
     A, B, C, D = (np.asarray(M, dtype=float) for M in (ss.A, ss.B, ss.C, ss.D))
     T = float(dt)
-    from ..analysis.sampling import warn_sample_time
+    from ..sampling import warn_sample_time
 
     warn_sample_time(A, T, stacklevel=3)
     if method == "zoh":
-        out = cont2discrete((A, B, C, D), T, method="zoh")
+        out = (*zoh(A, B, T), C, D)
     elif method == "foh":
         out = cont2discrete((A, B, C, D), T, method="foh")
     elif method == "forward":

@@ -612,7 +612,7 @@ def pack(
 
 def _check_rate(plant: Plant, run: RunSettings) -> None:
     """Warn when the control period breaks the sample-time rule for the plant's unstable pole
-    (:func:`pendulab.analysis.sampling.warn_sample_time` on the default linearization)."""
+    (:func:`pendulab.sampling.warn_sample_time` on the default linearization)."""
     A = getattr(plant, "_pendulab_A_default", None)
     if A is None:
         try:
@@ -621,7 +621,7 @@ def _check_rate(plant: Plant, run: RunSettings) -> None:
             A = np.zeros((0, 0))
         plant._pendulab_A_default = A
     if A.size:
-        from ..analysis.sampling import warn_sample_time
+        from ..sampling import warn_sample_time
 
         warn_sample_time(A, run.dt, stacklevel=4)
 

@@ -224,7 +224,7 @@ def _design_state_feedback(where: str, c: dict, plant: Plant, dt: float) -> Stat
     sampled at ``run.dt``); ``dlqr`` is the discrete LQR on the ZOH model at ``run.dt``.
     """
     from ..design import statefeedback as sfd
-    from ..design.discretize import discretize
+    from ..design.discretize import zoh
 
     n = len(plant.state_names)
     kind = c.get("type")
@@ -232,17 +232,18 @@ def _design_state_feedback(where: str, c: dict, plant: Plant, dt: float) -> Stat
         raise ScenarioError(f"{where}discrete: removed; say type = \"dlqr\" (discrete LQR on the ZOH "
                             "model at run.dt) or type = \"lqr\" (continuous)")
     at = c.get("at")
-    try:
-        lin = plant.linearize(at)
+    try:  # numpy matrices: loading a scenario does not import python-control
+        A, B = plant.linear_matrices(at)[:2]
+        x_eq = plant.equilibrium(at)[0]
     except PendulabError as exc:
         raise ScenarioError(f"{where}at: {exc}") from None
-    meta: dict[str, Any] = {"x_eq": np.asarray(lin.x_eq, dtype=float),
+    meta: dict[str, Any] = {"x_eq": np.asarray(x_eq, dtype=float),
                             "state_names": tuple(plant.state_names)}
     try:
         if kind == "state-feedback":
             K = _vector(f"{where}K", c.get("K"), n, "states")
             return sfd.StateFeedbackDesign(K=K.reshape(1, -1), method="given", dt=dt,
-                                           poles=np.linalg.eigvals(lin.A - lin.B @ K.reshape(1, -1)),
+                                           poles=np.linalg.eigvals(A - B @ K.reshape(1, -1)),
                                            **meta)
         if kind in ("lqr", "dlqr"):
             Q = _matrix(f"{where}Q", c.get("Q", [1.0] * n), n, "states")
@@ -250,15 +251,15 @@ def _design_state_feedback(where: str, c: dict, plant: Plant, dt: float) -> Stat
             if R[0, 0] <= 0:
                 raise ScenarioError(f"{where}R: must be > 0, got {R[0, 0]}")
             if kind == "dlqr":
-                d = discretize(lin, dt=dt, method="zoh")
-                return dataclasses.replace(sfd.dlqr(d.A, d.B, Q, R, dt=dt), **meta)
-            return dataclasses.replace(sfd.lqr(lin.A, lin.B, Q, R), **meta)
+                Ad, Bd = zoh(A, B, dt)
+                return dataclasses.replace(sfd.dlqr(Ad, Bd, Q, R, dt=dt), **meta)
+            return dataclasses.replace(sfd.lqr(A, B, Q, R), **meta)
         if kind == "place":
             poles = c.get("poles")
             if not isinstance(poles, list) or len(poles) != n:
                 raise ScenarioError(f"{where}poles: expected {n} poles (strings like \"-3+2j\" allowed)")
             pl = [complex(str(p).replace(" ", "")) for p in poles]
-            return dataclasses.replace(sfd.place(lin.A, lin.B, pl), **meta)
+            return dataclasses.replace(sfd.place(A, B, pl), **meta)
         raise ScenarioError(f"{where}type: expected one of {', '.join(_SF_TYPES)}, got {kind!r}")
     except PendulabError as exc:
         if isinstance(exc, ScenarioError):
