@@ -145,7 +145,7 @@ def bench_sweep(sc, trials: int) -> dict:
     k = kernel_module(sc.plant.generated.NAME)
     nsteps = int(round(sc.run.duration / sc.run.dt))
     out = np.empty((trials, L.M_SIZE))
-    k.run_batch(X0[:2], PAR[:2], pk.cfg, pk.smode, pk.spar, pk.dist, pk.ckind, pk.cpar, pk.cst, 0, out)
+    k.run_batch(X0[:2], PAR[:2], pk.cfg, pk.smode, pk.spar, pk.dist, pk.ckind, pk.cpar, pk.cst, 0, out[:2])
     K = np.array(sc.controller.K)
     hout = np.empty(trials)
     hand_batch(X0[:2], PAR[:2], K, sc.actuator.u_max, sc.run.dt, nsteps, hout)

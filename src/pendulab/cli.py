@@ -24,6 +24,7 @@ COMMANDS: tuple[tuple[str, str], ...] = (
     ("estimate", "estimate"),
     ("simulate", "simulate"),
     ("sweep", "sweep"),
+    ("envs", "envs"),
     ("serve", "serve"),
     ("history", "history"),
     ("bridge", "bridge"),
