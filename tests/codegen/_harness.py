@@ -6,7 +6,6 @@ Tolerances (documented in test_generated.py): float64 code agrees with the Pytho
 
 from __future__ import annotations
 
-import math
 import shutil
 import subprocess
 from pathlib import Path
@@ -17,6 +16,7 @@ import pytest
 from pendulab import layout as L
 from pendulab.codegen._c import emit_harness
 from pendulab.codegen._filters import emit_filter_harness
+from pendulab.codegen._hil import raw_inputs
 
 GCC = shutil.which("gcc")
 needs_gcc = pytest.mark.skipif(GCC is None, reason="gcc not found on PATH: generated C cannot be compiled")
@@ -47,35 +47,9 @@ def run_exe(exe: Path, rows: list[list[float]]) -> np.ndarray:
     return np.array([[float(v) for v in ln.split()] for ln in r.stdout.splitlines()])
 
 
-def imu_forces(x, xdot, cfg):
-    """Body-axis specific force of the IMU model (the inputs an MPU6050 would give), as in
-    pendulab.sim._engine.sense with zero noise."""
-    th = x[int(cfg[L.IMU_THETA])]
-    thd = x[int(cfg[L.IMU_THETADOT])]
-    thdd = xdot[int(cfg[L.IMU_THETADOT])]
-    ab = cfg[L.IMU_BASESCALE] * xdot[int(cfg[L.IMU_BASEVEL])]
-    d, g = cfg[L.IMU_D], cfg[L.IMU_G]
-    s, c = math.sin(th), math.cos(th)
-    ax = ab + d * c * thdd - d * s * thd * thd
-    az = -d * s * thdd - d * c * thd * thd
-    return ax * c - (az + g) * s, ax * s + (az + g) * c
-
-
-def loop_inputs(spec, x, xdot) -> list[float]:
-    """Raw sensor readings of one sample in the order of the generated input struct."""
-    row: list[float] = []
-    for i in range(len(spec.state_names)):
-        m = spec.smode[i]
-        if m == L.SENS_IDEAL:
-            row.append(x[i])
-        elif m == L.SENS_ENCODER:
-            row.append(float(np.round(x[i] / spec.spar[i, L.SP_Q])))
-        elif m == L.SENS_GYRO:
-            row.append(x[i] + spec.cfg[L.IMU_GYRO_BIAS])
-        elif m == L.SENS_IMU_ANGLE:
-            ff, fu = imu_forces(x, xdot, spec.cfg)
-            row += [ff, fu, x[int(spec.cfg[L.IMU_THETADOT])] + spec.cfg[L.IMU_GYRO_BIAS]]
-    return row
+#: raw sensor readings of one sample in the order of the generated input struct (the HIL
+#: bridge's own function: what the MCU receives)
+loop_inputs = raw_inputs
 
 
 def reference(spec, X, XD) -> np.ndarray:

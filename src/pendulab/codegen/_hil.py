@@ -43,13 +43,13 @@ sync bytes); the host counts a missing answer as late and holds the last command
 # ruff: noqa: E501  (C templates: lines are as long as the C they emit)
 from __future__ import annotations
 
-import math
 import struct
 from collections.abc import Sequence
 
 import numpy as np
 
 from .. import layout as L
+from ..estimation._kernels import imu_specific_force
 from ._c import LoopSpec, _inputs
 from ._lit import ctype
 
@@ -174,14 +174,12 @@ def raw_inputs(spec: LoopSpec, x: np.ndarray, xdot: np.ndarray) -> list[float]:
         elif m == L.SENS_GYRO:
             row.append(float(x[i] + cfg[L.IMU_GYRO_BIAS]))
         elif m == L.SENS_IMU_ANGLE:
-            th, thd = x[int(cfg[L.IMU_THETA])], x[int(cfg[L.IMU_THETADOT])]
-            thdd = xdot[int(cfg[L.IMU_THETADOT])]
+            thd = float(x[int(cfg[L.IMU_THETADOT])])
             ab = cfg[L.IMU_BASESCALE] * xdot[int(cfg[L.IMU_BASEVEL])]
-            d, g = cfg[L.IMU_D], cfg[L.IMU_G]
-            s, c = math.sin(th), math.cos(th)
-            ax = ab + d * c * thdd - d * s * thd * thd
-            az = -d * s * thdd - d * c * thd * thd
-            row += [ax * c - (az + g) * s, ax * s + (az + g) * c, float(thd + cfg[L.IMU_GYRO_BIAS])]
+            ff, fu = imu_specific_force(float(x[int(cfg[L.IMU_THETA])]), thd,
+                                        float(xdot[int(cfg[L.IMU_THETADOT])]), float(ab),
+                                        float(cfg[L.IMU_D]), float(cfg[L.IMU_G]))
+            row += [float(ff), float(fu), float(thd + cfg[L.IMU_GYRO_BIAS])]
     return row
 
 

@@ -180,6 +180,15 @@ class _Lanes:
         return reward.astype(np.float32), terminated
 
 
+def _task(task: str, render_mode: str | None) -> Task:
+    """The task registered as ``task``, after checking ``render_mode``."""
+    if task not in TASKS:
+        raise unknown("pendulab environment", task, tuple(TASKS))
+    if render_mode not in (None, "rgb_array"):
+        raise ParameterError(f"render_mode: expected None or 'rgb_array', got {render_mode!r}")
+    return TASKS[task]
+
+
 def _spaces(task: Task, plant: Any) -> tuple[spaces.Box, spaces.Box]:
     n = len(plant.state_names)
     obs = spaces.Box(-np.inf, np.inf, shape=(n,), dtype=np.float32)
@@ -303,11 +312,7 @@ class PendulabEnv(gym.Env):
     def __init__(self, task: str = "pendulab/CartPole-Balance-v0", render_mode: str | None = None,
                  params: Mapping[str, Any] | None = None,
                  initial: Mapping[str, Any] | None = None) -> None:
-        if task not in TASKS:
-            raise unknown("pendulab environment", task, tuple(TASKS))
-        if render_mode not in (None, "rgb_array"):
-            raise ParameterError(f"render_mode: expected None or 'rgb_array', got {render_mode!r}")
-        self.task = TASKS[task]
+        self.task = _task(task, render_mode)
         self._lanes = _Lanes(self.task, 1, params, initial)
         self.plant = self._lanes.plant
         self.state_names = self.plant.state_names
@@ -352,11 +357,7 @@ class PendulabVectorEnv(VectorEnv):
                  max_episode_steps: int | None = None, render_mode: str | None = None,
                  params: Mapping[str, Any] | None = None,
                  initial: Mapping[str, Any] | None = None) -> None:
-        if task not in TASKS:
-            raise unknown("pendulab environment", task, tuple(TASKS))
-        if render_mode not in (None, "rgb_array"):
-            raise ParameterError(f"render_mode: expected None or 'rgb_array', got {render_mode!r}")
-        self.task = TASKS[task]
+        self.task = _task(task, render_mode)
         self.num_envs = num_envs
         self._lanes = _Lanes(self.task, num_envs, params, initial)
         self.plant = self._lanes.plant
