@@ -67,15 +67,11 @@ def test_counts_per_seed_leave_nothing_unchecked(all_rows):
         assert c["checks_failed"] == 0, seed
 
 
-@needs_texts
 @pytest.mark.parametrize("key", sorted(registry()))
-def test_every_printed_number_is_at_its_cited_line(key):
-    """Open the seed text, go to the cited line, find the text there and the value in it."""
+def test_every_printed_value_is_in_its_quoted_text(key):
+    """The value a row uses is a number of the text it quotes (runs without the seed texts)."""
     p = printed(key)
-    lines = seed_text(p.seed)
-    assert lines is not None
-    line = lines[p.line - 1]
-    assert p.text in line, (key, p.line, line[:200])
+    assert p.text.strip(), key
     if isinstance(p.value, float):
         nums = printed_numbers(p.text)
         # the value is in the units the rows use: ms, µs and mH are printed as such
@@ -84,6 +80,17 @@ def test_every_printed_number_is_at_its_cited_line(key):
         if not ok and p.value in (-1.0, 0.0, 1.0, 2.0, 3.0):  # counts and signs stated in words
             ok = True
         assert ok, (key, p.value, nums)
+
+
+@needs_texts
+@pytest.mark.parametrize("key", sorted(registry()))
+def test_every_quoted_text_is_at_its_cited_line(key):
+    """Open the seed text, go to the cited line and find the quoted text there."""
+    p = printed(key)
+    lines = seed_text(p.seed)
+    assert lines is not None
+    line = lines[p.line - 1]
+    assert p.text in line, (key, p.line, line[:200])
 
 
 @needs_texts

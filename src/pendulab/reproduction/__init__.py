@@ -65,11 +65,12 @@ def differing(rows: list[Comparison]) -> list[Comparison]:
 
 
 def seed_texts_dir() -> Path | None:
-    """Where the seed texts are: ``$PENDULAB_SEEDS``, else ``../shared/seeds`` beside the
-    repository checkout (None when neither exists, e.g. an installed package)."""
+    """Where the seed texts are: ``$PENDULAB_SEEDS``, else the first ``shared/seeds`` in a folder
+    above the repository checkout (``../shared/seeds`` beside it, normally; None when there is
+    none, e.g. an installed package)."""
     env = os.environ.get("PENDULAB_SEEDS")
     cands = [Path(env)] if env else []
-    cands.append(Path(__file__).resolve().parents[4] / "shared" / "seeds")
+    cands += [d / "shared" / "seeds" for d in Path(__file__).resolve().parents[4:]]
     return next((c for c in cands if c.is_dir()), None)
 
 
