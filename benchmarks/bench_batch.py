@@ -177,12 +177,48 @@ def bench_vector_env(num_envs: int = 1024, steps: int = 300) -> dict:
                 env.step(acts[k])
             best = min(best, time.perf_counter() - t0)
         res[name] = num_envs * steps / best
+    # the floor: the compiled engine's step alone (4 RK4 substeps + actuator, every lane), and
+    # what one substep would cost in accuracy (max |theta| error over 4 s, 64 random episodes,
+    # against 64 substeps)
+    lanes = ours.unwrapped._lanes if hasattr(ours, "unwrapped") else ours._lanes
+    best = math.inf
+    for _ in range(3):
+        t0 = time.perf_counter()
+        for k in range(steps):
+            lanes.step(a_ours[k, :, 0])
+        best = min(best, time.perf_counter() - t0)
+    floor = num_envs * steps / best
+    err = _substep_error()
     return {"num_envs": num_envs, "env_steps_per_s": res,
             "ratio_pendulab_over_cartpolevectorenv": res["pendulab"] / res["gymnasium_CartPoleVectorEnv"],
             "target_ratio": 3.0,
+            "engine_step_only_env_steps_per_s": floor,
+            "engine_step_only_over_cartpolevectorenv": floor / res["gymnasium_CartPoleVectorEnv"],
+            "theta_error_rad_by_substeps": err,
             "note": "pendulab: 50 Hz control, 4 RK4 steps of the Lagrangian cart-pole per env step, "
                     "actuator model, reward/termination in numpy; CartPoleVectorEnv: one Euler step "
                     "of the simplified cart-pole, discrete force"}
+
+
+def _substep_error() -> dict:
+    import dataclasses
+
+    from pendulab.envs.pendulum import _Lanes
+    from pendulab.envs.tasks import TASKS
+
+    task = TASKS["pendulab/CartPole-Balance-v0"]
+    acts = np.random.default_rng(1).uniform(-0.3, 0.3, (200, 64))
+    runs = {}
+    for sub in (1, 2, 4, 64):
+        lanes = _Lanes(dataclasses.replace(task, substeps=sub), 64, None, None)
+        lanes.reset(np.ones(64, bool), np.random.default_rng(0))
+        th = []
+        for k in range(200):
+            lanes.step(acts[k])
+            th.append(lanes.x()[:, 2].copy())
+        runs[sub] = np.array(th)
+    ok = np.abs(runs[64]) < 3.0
+    return {str(sub): float(np.max(np.abs(runs[sub] - runs[64])[ok])) for sub in (1, 2, 4)}
 
 
 def _timed(cmd: list[str], env: dict | None = None) -> float:

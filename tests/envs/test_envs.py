@@ -13,6 +13,7 @@ pytest.importorskip("numba")
 
 import pendulab as pl  # noqa: E402
 import pendulab.envs as envs  # noqa: E402
+from pendulab import layout as L  # noqa: E402
 from pendulab.envs.pendulum import PendulabEnv, PendulabVectorEnv  # noqa: E402
 
 
@@ -111,3 +112,42 @@ def test_reference_swingup_design_drives_the_environment():
         obs, r, te, tr, _ = env.step([ctrl.step(obs.astype(float)) / env.task.u_max])
         rewards.append(r)
     assert not te and np.mean(rewards[-500:]) > 0.95
+
+
+def test_reset_measures_only_the_reset_lanes():
+    """Resetting some lanes (spread over three chunks) leaves every other lane bit for bit as it
+    was (noise generators not advanced), and gives the reset lanes the measurement the engine
+    gives when it measures every lane at once."""
+    tid = "pendulab/Drone-Balance-v0"  # noisy IMU: the generators' states matter
+    v = PendulabVectorEnv(tid, num_envs=300)
+    v.reset(seed=3)
+    for _ in range(5):
+        v.step(np.full(300, 0.1))
+    lanes = v._lanes
+    names = lanes._LANE_LAST + lanes._LANE_SECOND
+    before = {nm: getattr(lanes, nm).copy() for nm in names}
+    which = np.zeros(300, bool)
+    which[[0, 7, 130, 255, 299]] = True
+    lanes.reset(which, np.random.default_rng(9))
+    c, j = divmod(np.flatnonzero(which), lanes.lanes)
+    other = np.ones(lanes.mask.shape, bool)
+    other[c, j] = False
+    for nm in ("CSTB", "SSTB", "RNGB", "KSB", "YB"):
+        np.testing.assert_array_equal(getattr(lanes, nm)[other], before[nm][other], err_msg=nm)
+    for nm in ("XB", "HOLDB", "MB"):
+        np.testing.assert_array_equal(getattr(lanes, nm).transpose(0, 2, 1)[other],
+                                      before[nm].transpose(0, 2, 1)[other], err_msg=nm)
+    # the whole-batch measurement from the same post-reset state, for comparison
+    ref = {nm: getattr(lanes, nm).copy() for nm in names}
+    state = {nm: before[nm].copy() for nm in names}
+    for nm in names:  # the reset lanes' state just before their measurement: redo the reset
+        setattr(lanes, nm, state[nm])
+    lanes._measure = lambda c, j: None  # reset without measuring
+    lanes.reset(which, np.random.default_rng(9))
+    pk = lanes.pk
+    lanes.k.advance_chunks(lanes.XB, lanes.PB, pk.cfg, pk.smode, pk.spar, pk.dist, L.C_NONE,
+                           pk.cpar, lanes.CSTB, lanes.SSTB, lanes.HOLDB, lanes.RNGB, lanes.MB,
+                           lanes.KSB, lanes.UB, lanes.YB, 0, False, True)
+    np.testing.assert_array_equal(lanes.YB[c, j], ref["YB"][c, j])
+    np.testing.assert_array_equal(lanes.RNGB[c, j], ref["RNGB"][c, j])
+    assert not np.array_equal(ref["YB"][c, j], before["YB"][c, j])  # a new measurement

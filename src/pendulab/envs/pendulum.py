@@ -82,6 +82,11 @@ class _Lanes:
         self.seeds = np.zeros((nch, LANES), dtype=np.int64)
         self.mask = np.ones((nch, LANES), dtype=bool)
         self.lanes = LANES
+        self.x_eq = np.zeros(nx)
+        try:
+            self.x_eq[:] = p.equilibrium(None)[0]
+        except Exception:  # noqa: BLE001 - a plant without a default equilibrium starts at 0
+            pass
         # every lane, the padding of the last chunk included, starts with a valid state and a
         # seeded noise generator (an all-zero Mersenne Twister state never yields a normal)
         self.seeds[:] = np.arange(nch * LANES).reshape(nch, LANES)
@@ -110,11 +115,7 @@ class _Lanes:
             return
         t, p = self.task, self.plant
         c, j = divmod(idx, self.lanes)
-        x0 = np.zeros((idx.size, self.nx))
-        try:
-            x0[:] = p.equilibrium(None)[0]
-        except Exception:  # noqa: BLE001 - a plant without a default equilibrium starts at 0
-            pass
+        x0 = np.repeat(self.x_eq[None, :], idx.size, axis=0)
         x0[:, self.angle] = t.start_angle
         x0 += rng.uniform(-t.start_spread, t.start_spread, x0.shape)
         for k, d in self.initial.items():
@@ -136,23 +137,40 @@ class _Lanes:
         self.k.init_chunks(self.XB, pk.cfg, pk.smode, pk.spar, pk.dist, self.CSTB, pk.cst,
                            self.SSTB, self.HOLDB, self.RNGB, self.MB, self.KSB, self.seeds,
                            self.mask)
-        self._advance(0)  # the first measurement of every lane (the others are not stepped)
+        self._measure(c, j)  # the first measurement of the reset lanes
+
+    #: per-lane arrays with the lane axis last (chunk, k, lane) and second (chunk, lane, ...)
+    _LANE_LAST = ("XB", "PB", "HOLDB", "MB")
+    _LANE_SECOND = ("CSTB", "SSTB", "RNGB", "KSB", "UB", "YB")
+
+    def _measure(self, c: np.ndarray, j: np.ndarray) -> None:
+        """Measure lanes ``(c, j)`` (chunk, lane) without stepping: they are gathered into
+        chunks of their own, measured by the compiled engine and scattered back (the other
+        lanes are not touched, their noise generators not advanced)."""
+        n, lanes = c.size, self.lanes
+        nch = -(-n // lanes)
+        pad = np.full(nch * lanes - n, n - 1)  # padding repeats the last lane; discarded
+        sel = np.concatenate([np.arange(n), pad]).reshape(nch, lanes)
+        cc, jj = c[sel], j[sel]
+        sub = {nm: np.ascontiguousarray(getattr(self, nm)[cc, :, jj].transpose(0, 2, 1))
+               for nm in self._LANE_LAST}
+        sub.update({nm: getattr(self, nm)[cc, jj] for nm in self._LANE_SECOND})
+        pk = self.pk
+        self.k.advance_chunks(sub["XB"], sub["PB"], pk.cfg, pk.smode, pk.spar, pk.dist, L.C_NONE,
+                              pk.cpar, sub["CSTB"], sub["SSTB"], sub["HOLDB"], sub["RNGB"],
+                              sub["MB"], sub["KSB"], sub["UB"], sub["YB"], 0, False, True)
+        for nm in self._LANE_LAST:
+            a = sub[nm]
+            getattr(self, nm)[c, :, j] = a.transpose(0, 2, 1).reshape(-1, a.shape[1])[:n]
+        for nm in self._LANE_SECOND:
+            a = sub[nm]
+            getattr(self, nm)[c, j] = a.reshape((-1,) + a.shape[2:])[:n]
 
     def _advance(self, nsteps: int) -> None:
         pk = self.pk
-        if nsteps == 0:  # measure the reset lanes only: the others keep their state and Y
-            keep = (self.XB.copy(), self.SSTB.copy(), self.RNGB.copy(), self.YB.copy(),
-                    self.HOLDB.copy())
         self.k.advance_chunks(self.XB, self.PB, pk.cfg, pk.smode, pk.spar, pk.dist, L.C_NONE,
                               pk.cpar, self.CSTB, self.SSTB, self.HOLDB, self.RNGB, self.MB,
                               self.KSB, self.UB, self.YB, nsteps, False, True)
-        if nsteps == 0:
-            m = ~self.mask
-            self.XB.transpose(0, 2, 1)[m] = keep[0].transpose(0, 2, 1)[m]
-            self.SSTB[m] = keep[1][m]
-            self.RNGB[m] = keep[2][m]
-            self.YB[m] = keep[3][m]
-            self.HOLDB.transpose(0, 2, 1)[m] = keep[4].transpose(0, 2, 1)[m]
 
     def step(self, u: np.ndarray) -> None:
         """Apply actions ``u`` (n,), commands in units of ``u_max``, for one control period;
@@ -164,8 +182,9 @@ class _Lanes:
     def outcome(self) -> tuple[np.ndarray, np.ndarray]:
         """``(reward, terminated)`` of the step just taken (module docstring of the env)."""
         t = self.task
-        x = self.x()
-        e = np.mod(x[:, self.angle] - t.angle_ref + math.pi, 2.0 * math.pi) - math.pi
+        n, XB = self.n, self.XB
+        e = np.mod(XB[:, self.angle, :].reshape(-1)[:n] - t.angle_ref + math.pi,
+                   2.0 * math.pi) - math.pi
         effort = 0.01 * (self.u() / t.u_max) ** 2
         if t.task == "swing-up":
             reward = 0.5 * (1.0 + np.cos(e)) - effort
@@ -175,8 +194,8 @@ class _Lanes:
             reward = 1.0 - (e / lim) ** 2 - effort
             terminated = np.abs(e) > t.angle_limit if t.angle_limit > 0 else np.zeros(self.n, bool)
         if self.base >= 0:
-            terminated |= np.abs(x[:, self.base]) > t.base_limit
-        terminated |= ~np.isfinite(x).all(axis=1)
+            terminated |= np.abs(XB[:, self.base, :].reshape(-1)[:n]) > t.base_limit
+        terminated |= ~np.isfinite(XB).all(axis=1).reshape(-1)[:n]
         return reward.astype(np.float32), terminated
 
 
