@@ -23,9 +23,11 @@ def _scenario():
     return load_scenario(SCENARIO, NEAR_UP)
 
 
-@pytest.fixture(scope="module")
-def mcu(tmp_path_factory):
-    """The virtual MCU: `pendulab codegen --target c --hil` output built with gcc -Werror."""
+IMU_SCENARIO = ROOT / "examples" / "vertical-chassis-fixed.toml"  # MPU-6050 axes + gyro, encoder
+
+
+def _build(tmp_path_factory, scenario):
+    """`pendulab codegen --target c --hil` output for ``scenario`` built with gcc -Werror."""
     gcc = shutil.which("gcc")
     if gcc is None:
         pytest.skip("gcc not installed (scripts/system-deps.sh: apt-get install gcc)")
@@ -36,13 +38,27 @@ def mcu(tmp_path_factory):
     d = tmp_path_factory.mktemp("fw")
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        code = generate(_scenario(), target="c", hil=True)
+        code = generate(scenario, target="c", hil=True)
     code.write(d, force=True)
     exe = d / "mcu"
     r = subprocess.run([gcc, "-std=c99", "-Wall", "-Wextra", "-Werror", "-O2", "-o", str(exe),
                         *map(str, sorted(d.glob("*.c"))), "-lm"], capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     return exe
+
+
+@pytest.fixture(scope="module")
+def mcu(tmp_path_factory):
+    """The virtual MCU of the encoder scenario."""
+    return _build(tmp_path_factory, _scenario())
+
+
+@pytest.fixture(scope="module")
+def imu_mcu(tmp_path_factory):
+    """The virtual MCU of an IMU scenario: it receives raw MPU-6050 counts and scales them."""
+    from pendulab.sim.scenario import load_scenario
+
+    return _build(tmp_path_factory, load_scenario(IMU_SCENARIO, ["initial.theta=0.05"]))
 
 
 def _start_mcu(exe, dev, *extra):
@@ -140,3 +156,59 @@ def test_arduino_target_gets_the_hil_sketch():
     ino = code.files[f"{code.name}.ino"]
     assert f"{code.name}_hil_feed" in ino and "Serial.write" in ino
     assert f"{code.name}_hil.c" in code.files and f"{code.name}_hil_main.c" not in code.files
+
+
+def test_virtual_mcu_balances_on_raw_imu_counts(imu_mcu, pty_pair):
+    """The chassis twin's accelerometer and gyros go to the device as MPU-6050 counts (i16,
+    ±2 g, ±250 °/s); its driver code scales them and the loop catches 0.05 rad and holds."""
+    from pendulab.live.hil import HILOptions, run_hil
+    from pendulab.sim.scenario import load_scenario
+
+    dev, host, _ = pty_pair
+    p = _start_mcu(imu_mcu, dev)
+    try:
+        res = run_hil(load_scenario(IMU_SCENARIO, ["initial.theta=0.05"]),
+                      HILOptions(port=host, duration=2.0, silence=1.0))
+    finally:
+        p.terminate()
+        p.wait(10)
+    s = res.summary()
+    assert res.safe_state is None and res.samples == 2000 and res.bad_frames == 0
+    assert s["angle"] == "theta" and s["sensor_readings_clipped"] == 0
+    assert s["max_abs_angle_last_s"] < 0.02
+
+
+def test_imu_readings_travel_as_mpu6050_counts():
+    import math
+    import struct
+
+    from pendulab.codegen import _hil as P
+
+    lay = [("imu_acc_f", "acc16", ""), ("imu_acc_u", "acc16", ""), ("imu_gyro", "gyro16", ""),
+           ("theta_dot_gyro", "gyro16", "")]
+    vals = [-9.80665, 0.5 * 9.80665, 1.0, 10.0]      # -1 g, 0.5 g, 1 rad/s, 10 rad/s (> 250 °/s)
+    f = P.encode_sensor(lay, vals, 3)
+    counts = struct.unpack("<hhhh", P.FrameParser().feed(f)[0][2])
+    # datasheet sensitivities: 16384 LSB/g at ±2 g, 131 LSB/(°/s) at ±250 °/s
+    assert counts == (-16384, 8192, round(131 * 180 / math.pi), 32767)
+    assert P.count_clipped(lay, vals) == 1
+    assert abs(counts[2] * P.LSB["gyro16"] - 1.0) <= P.LSB["gyro16"] / 2
+
+
+def test_hil_summary_measures_the_pendulum_angle_from_its_reference():
+    """Furuta's pendulum is alpha (state 1), the crane's hangs at pi: the summary's angle."""
+    import numpy as np
+
+    from pendulab.live.hil import HILResult
+
+    x = np.zeros((10, 4))
+    x[:, 0] = 1.0                   # the Furuta arm far off: not the pendulum angle
+    x[:, 1] = 0.01
+    r = HILResult("f", 0.1, samples=10, x=x, state_names=("theta", "alpha", "theta_dot", "alpha_dot"),
+                  angle="alpha", angle_ref=0.0)
+    assert r.summary()["max_abs_angle_last_s"] == pytest.approx(0.01)
+    x = np.zeros((10, 4))
+    x[:, 2] = np.pi - 0.02
+    r = HILResult("c", 0.1, samples=10, x=x, state_names=("x", "x_dot", "theta", "theta_dot"),
+                  angle="theta", angle_ref=np.pi)
+    assert r.summary()["max_abs_angle_last_s"] == pytest.approx(0.02)

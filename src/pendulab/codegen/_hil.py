@@ -25,9 +25,12 @@ Types:
 type  name         direction    payload
 ====  ===========  ===========  =============================================================
 0x01  SENSOR       host->dev    the ``<name>_input`` fields in declaration order: an encoder
-                                count (``long``) as i32, every other reading as f32 (SI units:
-                                rad, rad/s, m/s^2 -- the gyro and accelerometer values a
-                                driver has scaled from the IMU's raw LSB, bias included)
+                                count (``long``) as i32; an accelerometer axis or a gyro rate
+                                as i16, the raw count of an MPU-6050 at its power-up ranges
+                                (±2 g: 16384 LSB per g = 9.80665 m/s^2; ±250 °/s: 131 LSB per
+                                °/s; rounded, clipped to -32768..32767 as the chip saturates),
+                                which the device scales to m/s^2 and rad/s as its driver
+                                would; any other reading as f32 in SI units
 0x02  COMMAND      dev->host    f32 u (after the actuator map), f32 u_cmd, u8 mode
                                 (0 stabilizer, 1 swing-up), u8 saturated
 0x03  HELLO        host->dev    empty: the device resets its filters and controller memory
@@ -43,6 +46,7 @@ sync bytes); the host counts a missing answer as late and holds the last command
 # ruff: noqa: E501  (C templates: lines are as long as the C they emit)
 from __future__ import annotations
 
+import math
 import struct
 from collections.abc import Sequence
 
@@ -50,6 +54,7 @@ import numpy as np
 
 from .. import layout as L
 from ..estimation._kernels import imu_specific_force
+from ..records import ACCEL_LSB_PER_G, GYRO_LSB_PER_DPS
 from ._c import LoopSpec, _inputs
 from ._lit import ctype
 
@@ -124,17 +129,54 @@ class FrameParser:
             out.append((body[0], body[1] | body[2] << 8, body[4:]))
 
 
+#: standard gravity, the MPU-6050's "g" (m/s^2)
+G0 = 9.80665
+#: SI value of one raw count of the wire's i16 kinds: accelerometer (m/s^2) and gyro (rad/s),
+#: the MPU-6050 at its power-up full-scale ranges, ±2 g and ±250 °/s
+LSB = {"acc16": G0 / ACCEL_LSB_PER_G[2], "gyro16": math.pi / 180.0 / GYRO_LSB_PER_DPS[250]}
+#: bytes of each wire kind
+WIRE_SIZE = {"i32": 4, "f32": 4, "acc16": 2, "gyro16": 2}
+
+
 def input_layout(spec: LoopSpec) -> list[tuple[str, str, str]]:
-    """``(field, wire type, doc)`` of the SENSOR payload: ``i32`` for counts, ``f32`` else."""
-    return [(d, "i32" if t == "long" else "f32", doc) for t, d, doc in _inputs(spec)]
+    """``(field, wire kind, doc)`` of the SENSOR payload: ``i32`` for encoder counts, ``acc16``
+    and ``gyro16`` (MPU-6050 raw counts, :data:`LSB`) for the IMU's axes and rate gyros,
+    ``f32`` for anything else."""
+    out = []
+    for t, d, doc in _inputs(spec):
+        if t == "long":
+            kind = "i32"
+        elif d.startswith("imu_acc_"):
+            kind = "acc16"
+        elif d == "imu_gyro" or d.endswith("_gyro"):
+            kind = "gyro16"
+        else:
+            kind = "f32"
+        out.append((d, kind, doc))
+    return out
+
+
+def raw_count(kind: str, v: float) -> tuple[int, bool]:
+    """The i16 count an MPU-6050 reports for SI value ``v`` and whether it saturated."""
+    c = int(round(float(v) / LSB[kind])) if math.isfinite(v) else 0
+    clipped = min(max(c, -32768), 32767)
+    return clipped, clipped != c
+
+
+def count_clipped(layout: Sequence[tuple[str, str, str]], values: Sequence[float]) -> int:
+    """How many of ``values`` an MPU-6050 would report clipped at its full scale."""
+    return sum(raw_count(kind, v)[1] for (_, kind, _), v in zip(layout, values, strict=True)
+               if kind in LSB)
 
 
 def encode_sensor(layout: Sequence[tuple[str, str, str]], values: Sequence[float], seq: int) -> bytes:
-    """A SENSOR frame of ``values`` (one per layout field)."""
+    """A SENSOR frame of ``values`` (one per layout field, SI units or encoder counts)."""
     parts = []
     for (_, kind, _), v in zip(layout, values, strict=True):
         if kind == "i32":
             parts.append(struct.pack("<i", max(min(int(v), 2**31 - 1), -(2**31))))
+        elif kind in LSB:
+            parts.append(struct.pack("<h", raw_count(kind, v)[0]))
         else:
             parts.append(struct.pack("<f", float(v)))
     return frame(SENSOR, seq, b"".join(parts))
@@ -234,13 +276,26 @@ def emit_hil_source(spec: LoopSpec) -> str:
     P = p.upper()
     R = ctype(spec.float_type)
     lay = input_layout(spec)
-    nbytes = 4 * len(lay)
     reads = []
-    for k, (fld, kind, _) in enumerate(lay):
+    off = 0
+    for fld, kind, _ in lay:
         if kind == "i32":
-            reads.append(f"    in.{fld} = (long)(int32_t)get_u32(pl + {4 * k});")
+            reads.append(f"    in.{fld} = (long)(int32_t)get_u32(pl + {off});")
+        elif kind in LSB:  # the driver's scaling of the MPU-6050 count
+            reads.append(f"    in.{fld} = ({R})get_i16(pl + {off}) * ({R}){LSB[kind]!r};")
         else:
-            reads.append(f"    in.{fld} = ({R})get_f32(pl + {4 * k});")
+            reads.append(f"    in.{fld} = ({R})get_f32(pl + {off});")
+        off += WIRE_SIZE[kind]
+    nbytes = off
+    kinds = {k for _, k, _ in lay}
+    getters = ""  # only the readers the payload uses (-Wunused-function)
+    if kinds & set(LSB):
+        getters += ("static int16_t get_i16(const uint8_t *b)\n{\n"
+                    "    int32_t v = (int32_t)b[0] | ((int32_t)b[1] << 8);\n"
+                    "    return (int16_t)(v >= 0x8000 ? v - 0x10000 : v);  /* two's complement */\n}\n\n")
+    if "f32" in kinds:
+        getters += ("static float get_f32(const uint8_t *b)\n{\n    uint32_t v = get_u32(b);\n"
+                    "    float f;\n    memcpy(&f, &v, sizeof f);\n    return f;\n}\n\n")
     dt_us = int(round(spec.dt * 1e6))
     return f"""/* {p}_hil.c -- generated by `pendulab codegen --hil`; see {p}_hil.h. */
 #include <string.h>
@@ -257,15 +312,7 @@ static void put_u32(uint8_t *b, uint32_t v)
     b[2] = (uint8_t)((v >> 16) & 0xFFu); b[3] = (uint8_t)((v >> 24) & 0xFFu);
 }}
 
-static float get_f32(const uint8_t *b)
-{{
-    uint32_t v = get_u32(b);
-    float f;
-    memcpy(&f, &v, sizeof f);
-    return f;
-}}
-
-static void put_f32(uint8_t *b, float f)
+{getters}static void put_f32(uint8_t *b, float f)
 {{
     uint32_t v;
     memcpy(&v, &f, sizeof v);

@@ -99,6 +99,7 @@ class HILResult:
     late: int = 0
     overruns: int = 0
     bad_frames: int = 0
+    clipped: int = 0
     safe_state: str | None = None
     t_safe: float | None = None
     rtt: list[float] = field(default_factory=list)
@@ -107,6 +108,8 @@ class HILResult:
     x: np.ndarray | None = None
     u: np.ndarray | None = None
     state_names: tuple[str, ...] = ()
+    angle: str = ""
+    angle_ref: float = 0.0
     device: dict[str, Any] = field(default_factory=dict)
 
     def summary(self) -> dict[str, Any]:
@@ -115,14 +118,17 @@ class HILResult:
             "scenario": self.scenario, "dt": self.dt, "samples": self.samples, "replies": self.replies,
             "late": self.late, "late_fraction": self.late / max(self.samples, 1),
             "overruns": self.overruns, "bad_frames": self.bad_frames,
+            "sensor_readings_clipped": self.clipped,
             "safe_state": self.safe_state, "t_safe": self.t_safe,
             "round_trip_ms": _stats_ms(self.rtt), "period_start_lateness_ms": _stats_ms(self.lateness),
             "device": self.device,
         }
         if self.x is not None and len(self.x):
-            ang = np.angle(np.exp(1j * self.x[:, 0]))
+            i = self.state_names.index(self.angle) if self.angle in self.state_names else 0
+            ang = np.angle(np.exp(1j * (self.x[:, i] - self.angle_ref)))  # wrapped, from the reference
             n = max(int(round(1.0 / self.dt)), 1)
             out["final_state"] = dict(zip(self.state_names, map(float, self.x[-1]), strict=True))
+            out["angle"] = self.state_names[i]
             out["max_abs_angle_last_s"] = float(np.max(np.abs(ang[-n:])))
         return out
 
@@ -136,7 +142,10 @@ class HILResult:
             out.append(f"round trip: p50 {rt['p50']:.3f} ms, p99 {rt['p99']:.3f} ms, max {rt['max']:.3f} ms, "
                        f"jitter (std) {rt['std']:.3f} ms; period start lateness p99 {lt['p99']:.3f} ms")
         if "max_abs_angle_last_s" in s:
-            out.append(f"max |angle| over the last second: {s['max_abs_angle_last_s']:.4g} rad")
+            out.append(f"max |{s['angle']} - {self.angle_ref:g}| over the last second: "
+                       f"{s['max_abs_angle_last_s']:.4g} rad")
+        if self.clipped:
+            out.append(f"{self.clipped} IMU readings clipped at the MPU-6050's full scale (±2 g, ±250 °/s)")
         out.append("ran to the end" if self.safe_state is None else
                    f"SAFE STATE (actuator off) at t = {self.t_safe:.3f} s: {self.safe_state}")
         return out
@@ -215,8 +224,10 @@ def run_hil(scenario: Scenario, opts: HILOptions, *,
     km.rhs(x, uin, par, xdot)      # compile/load the kernel before the clock starts
     km.rk4(x.copy(), uin, par, h, k1, k2, k3, k4, tmp)
     layout = P.input_layout(spec)
+    run = scenario.run.resolved(plant, scenario.controller)
     res = HILResult(scenario=getattr(scenario, "name", "scenario"), dt=dt,
-                    state_names=tuple(plant.state_names))
+                    state_names=tuple(plant.state_names), angle=str(run.angle),
+                    angle_ref=float(run.angle_ref or 0.0))
     nsteps = int(round(duration / dt))
     log_t = np.zeros(nsteps)
     log_x = np.zeros((nsteps, n))
@@ -266,7 +277,9 @@ def run_hil(scenario: Scenario, opts: HILOptions, *,
                 late = 0.0
             res.lateness.append(late)
             km.rhs(x, uin, par, xdot)
-            frame = P.encode_sensor(layout, P.raw_inputs(spec, x, xdot), k)
+            readings = P.raw_inputs(spec, x, xdot)
+            res.clipped += P.count_clipped(layout, readings)
+            frame = P.encode_sensor(layout, readings, k)
             try:
                 ts = time.perf_counter()
                 ser.write(frame)
