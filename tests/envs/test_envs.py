@@ -124,7 +124,7 @@ def test_reset_measures_only_the_reset_lanes():
     for _ in range(5):
         v.step(np.full(300, 0.1))
     lanes = v._lanes
-    names = lanes._LANE_LAST + lanes._LANE_SECOND
+    names = ("XB", "PB", "HOLDB", "MB", "CSTB", "SSTB", "RNGB", "KSB", "UB", "YB")
     before = {nm: getattr(lanes, nm).copy() for nm in names}
     which = np.zeros(300, bool)
     which[[0, 7, 130, 255, 299]] = True
@@ -142,12 +142,73 @@ def test_reset_measures_only_the_reset_lanes():
     state = {nm: before[nm].copy() for nm in names}
     for nm in names:  # the reset lanes' state just before their measurement: redo the reset
         setattr(lanes, nm, state[nm])
-    lanes._measure = lambda c, j: None  # reset without measuring
+    lanes._advance = lambda nsteps, active: None  # reset without measuring
     lanes.reset(which, np.random.default_rng(9))
     pk = lanes.pk
     lanes.k.advance_chunks(lanes.XB, lanes.PB, pk.cfg, pk.smode, pk.spar, pk.dist, L.C_NONE,
                            pk.cpar, lanes.CSTB, lanes.SSTB, lanes.HOLDB, lanes.RNGB, lanes.MB,
-                           lanes.KSB, lanes.UB, lanes.YB, 0, False, True)
+                           lanes.KSB, lanes.UB, lanes.YB, 0, False, True, lanes.all)
     np.testing.assert_array_equal(lanes.YB[c, j], ref["YB"][c, j])
     np.testing.assert_array_equal(lanes.RNGB[c, j], ref["RNGB"][c, j])
     assert not np.array_equal(ref["YB"][c, j], before["YB"][c, j])  # a new measurement
+
+
+@pytest.mark.parametrize("tid", ["pendulab/CartPole-Balance-v0", "pendulab/Furuta-SwingUp-v0",
+                                 "pendulab/Crane-Damping-v0"])
+def test_outcome_kernel_equals_the_documented_formula(tid):
+    """The compiled reward/termination equals the docstring's formula written with numpy, on
+    states with wrapped angles, a cart off its track and a non-finite lane."""
+    import math
+
+    v = PendulabVectorEnv(tid, num_envs=300)
+    v.reset(seed=1)
+    lanes, t = v._lanes, v.task
+    rng = np.random.default_rng(4)
+    lanes.XB[:] = rng.uniform(-9.0, 9.0, lanes.XB.shape)
+    lanes.XB[1, 0, 5] = np.nan
+    lanes.HOLDB[:, L.H_U, :] = rng.uniform(-2.0, 2.0, lanes.HOLDB[:, L.H_U, :].shape) * t.u_max
+    reward, terminated = lanes.outcome()
+    x = lanes.x()
+    e = np.mod(x[:, lanes.angle] - t.angle_ref + math.pi, 2.0 * math.pi) - math.pi
+    effort = 0.01 * (lanes.u() / t.u_max) ** 2
+    if t.task == "swing-up":
+        want = 0.5 * (1.0 + np.cos(e)) - effort
+        end = np.zeros(300, bool)
+    else:
+        lim = t.angle_limit if t.angle_limit > 0 else 0.5
+        want = 1.0 - (e / lim) ** 2 - effort
+        end = np.abs(e) > t.angle_limit if t.angle_limit > 0 else np.zeros(300, bool)
+    if lanes.base >= 0:
+        end |= np.abs(x[:, lanes.base]) > t.base_limit
+    end |= ~np.isfinite(x).all(axis=1)
+    ok = np.isfinite(want)
+    np.testing.assert_allclose(reward[ok], want[ok].astype(np.float32), rtol=1e-6, atol=1e-6)
+    np.testing.assert_array_equal(terminated, end)
+    assert terminated.any() and not terminated.all()
+
+
+def test_step_skips_lanes_bit_for_bit():
+    """``step(u, skip=...)`` leaves the skipped lanes as they were and steps the others exactly
+    as a step of every lane does (the autoreset path: ended lanes restart instead of stepping)."""
+    tid = "pendulab/Drone-Balance-v0"  # noisy IMU: the generators' states matter
+    names = ("XB", "HOLDB", "MB", "CSTB", "SSTB", "RNGB", "KSB", "YB")
+    runs = []
+    for skip in (None, np.isin(np.arange(300), [3, 128, 299])):
+        v = PendulabVectorEnv(tid, num_envs=300)
+        v.reset(seed=3)
+        v.step(np.full(300, 0.1))
+        before = {nm: getattr(v._lanes, nm).copy() for nm in names}
+        v._lanes.step(np.full(300, -0.2), skip=skip)
+        runs.append((before, {nm: getattr(v._lanes, nm).copy() for nm in names}))
+    (b0, full), (b1, part) = runs
+    c, j = divmod(np.array([3, 128, 299]), v._lanes.lanes)
+    for nm in names:
+        np.testing.assert_array_equal(b0[nm], b1[nm], err_msg=nm)
+        a_full, a_part, a_before = full[nm], part[nm], b1[nm]
+        if nm in ("XB", "HOLDB", "MB"):  # lane axis last
+            a_full, a_part, a_before = (a.transpose(0, 2, 1) for a in (a_full, a_part, a_before))
+        skipped = np.zeros(a_full.shape[:2], bool)
+        skipped[c, j] = True
+        np.testing.assert_array_equal(a_part[skipped], a_before[skipped], err_msg=nm)
+        np.testing.assert_array_equal(a_part[~skipped], a_full[~skipped], err_msg=nm)
+    assert not np.array_equal(full["XB"], b0["XB"])  # the step did something

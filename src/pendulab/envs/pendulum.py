@@ -46,6 +46,9 @@ class _Lanes:
         from ..sim.sweep import distribution
 
         require_numba("the Gymnasium environments")
+        from ._kernels import outcome
+
+        self._outcome = outcome
         if not isinstance(n, int) or n < 1:
             raise ParameterError(f"num_envs must be an integer >= 1, got {n!r}")
         self.task = task
@@ -81,7 +84,10 @@ class _Lanes:
         self.YB = np.zeros((nch, LANES, nx))
         self.seeds = np.zeros((nch, LANES), dtype=np.int64)
         self.mask = np.ones((nch, LANES), dtype=bool)
+        self.all = np.empty((nch, 0), dtype=bool)  # advance_chunks: every lane
         self.lanes = LANES
+        self.reward = np.zeros(n, dtype=np.float32)
+        self.terminated = np.zeros(n, dtype=bool)
         self.x_eq = np.zeros(nx)
         try:
             self.x_eq[:] = p.equilibrium(None)[0]
@@ -137,66 +143,37 @@ class _Lanes:
         self.k.init_chunks(self.XB, pk.cfg, pk.smode, pk.spar, pk.dist, self.CSTB, pk.cst,
                            self.SSTB, self.HOLDB, self.RNGB, self.MB, self.KSB, self.seeds,
                            self.mask)
-        self._measure(c, j)  # the first measurement of the reset lanes
+        self._advance(0, self.mask)  # the first measurement of the reset lanes (only theirs)
 
-    #: per-lane arrays with the lane axis last (chunk, k, lane) and second (chunk, lane, ...)
-    _LANE_LAST = ("XB", "PB", "HOLDB", "MB")
-    _LANE_SECOND = ("CSTB", "SSTB", "RNGB", "KSB", "UB", "YB")
-
-    def _measure(self, c: np.ndarray, j: np.ndarray) -> None:
-        """Measure lanes ``(c, j)`` (chunk, lane) without stepping: they are gathered into
-        chunks of their own, measured by the compiled engine and scattered back (the other
-        lanes are not touched, their noise generators not advanced)."""
-        n, lanes = c.size, self.lanes
-        nch = -(-n // lanes)
-        pad = np.full(nch * lanes - n, n - 1)  # padding repeats the last lane; discarded
-        sel = np.concatenate([np.arange(n), pad]).reshape(nch, lanes)
-        cc, jj = c[sel], j[sel]
-        sub = {nm: np.ascontiguousarray(getattr(self, nm)[cc, :, jj].transpose(0, 2, 1))
-               for nm in self._LANE_LAST}
-        sub.update({nm: getattr(self, nm)[cc, jj] for nm in self._LANE_SECOND})
-        pk = self.pk
-        self.k.advance_chunks(sub["XB"], sub["PB"], pk.cfg, pk.smode, pk.spar, pk.dist, L.C_NONE,
-                              pk.cpar, sub["CSTB"], sub["SSTB"], sub["HOLDB"], sub["RNGB"],
-                              sub["MB"], sub["KSB"], sub["UB"], sub["YB"], 0, False, True)
-        for nm in self._LANE_LAST:
-            a = sub[nm]
-            getattr(self, nm)[c, :, j] = a.transpose(0, 2, 1).reshape(-1, a.shape[1])[:n]
-        for nm in self._LANE_SECOND:
-            a = sub[nm]
-            getattr(self, nm)[c, j] = a.reshape((-1,) + a.shape[2:])[:n]
-
-    def _advance(self, nsteps: int) -> None:
+    def _advance(self, nsteps: int, active: np.ndarray) -> None:
+        """``nsteps`` control periods of the lanes where ``active`` ((chunks, lanes) bools, or
+        (chunks, 0): every lane), then their measurement; the other lanes are not touched
+        (their noise generators not advanced)."""
         pk = self.pk
         self.k.advance_chunks(self.XB, self.PB, pk.cfg, pk.smode, pk.spar, pk.dist, L.C_NONE,
                               pk.cpar, self.CSTB, self.SSTB, self.HOLDB, self.RNGB, self.MB,
-                              self.KSB, self.UB, self.YB, nsteps, False, True)
+                              self.KSB, self.UB, self.YB, nsteps, False, True, active)
 
-    def step(self, u: np.ndarray) -> None:
+    def step(self, u: np.ndarray, skip: np.ndarray | None = None) -> None:
         """Apply actions ``u`` (n,), commands in units of ``u_max``, for one control period;
-        then measure."""
+        then measure.  The lanes where ``skip`` (n bools) are left as they are."""
         self.UB.reshape(-1)[: self.n] = np.asarray(u, dtype=float) * self.task.u_max
-        self._advance(1)
+        if skip is None or not skip.any():
+            self._advance(1, self.all)
+            return
+        self.mask[:] = True
+        self.mask.reshape(-1)[: self.n] = ~skip
+        self._advance(1, self.mask)
 
     # ------------------------------------------------------------------ task
     def outcome(self) -> tuple[np.ndarray, np.ndarray]:
-        """``(reward, terminated)`` of the step just taken (module docstring of the env)."""
+        """``(reward, terminated)`` of the step just taken (the env's docstring; computed by
+        :func:`pendulab.envs._kernels.outcome`), fresh arrays."""
         t = self.task
-        n, XB = self.n, self.XB
-        e = np.mod(XB[:, self.angle, :].reshape(-1)[:n] - t.angle_ref + math.pi,
-                   2.0 * math.pi) - math.pi
-        effort = 0.01 * (self.u() / t.u_max) ** 2
-        if t.task == "swing-up":
-            reward = 0.5 * (1.0 + np.cos(e)) - effort
-            terminated = np.zeros(self.n, dtype=bool)
-        else:
-            lim = t.angle_limit if t.angle_limit > 0 else 0.5
-            reward = 1.0 - (e / lim) ** 2 - effort
-            terminated = np.abs(e) > t.angle_limit if t.angle_limit > 0 else np.zeros(self.n, bool)
-        if self.base >= 0:
-            terminated |= np.abs(XB[:, self.base, :].reshape(-1)[:n]) > t.base_limit
-        terminated |= ~np.isfinite(XB).all(axis=1).reshape(-1)[:n]
-        return reward.astype(np.float32), terminated
+        self._outcome(self.XB, self.HOLDB, self.n, self.angle, t.angle_ref, self.base,
+                      t.base_limit, t.task == "swing-up", t.angle_limit, t.u_max, self.reward,
+                      self.terminated)
+        return self.reward.copy(), self.terminated.copy()
 
 
 def _task(task: str, render_mode: str | None) -> Task:
@@ -401,12 +378,12 @@ class PendulabVectorEnv(VectorEnv):
     def step(self, actions: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict[str, Any]]:
         """One control period of every environment (those that ended last step restart)."""
         a = np.asarray(actions, dtype=float).reshape(self.num_envs)
-        self._lanes.step(a)
+        done = self.prev_done
+        self._lanes.step(a, skip=done)  # the lanes that ended restart instead of stepping
         self.steps += 1
         reward, terminated = self._lanes.outcome()
         truncated = self.steps >= self.max_episode_steps
-        done = self.prev_done
-        if done.any():  # autoreset (next step): these lanes restart instead
+        if done.any():  # autoreset (next step)
             self._lanes.reset(done, self.np_random)
             self.steps[done] = 0
             reward[done] = 0.0

@@ -858,7 +858,7 @@ class Stepper:
             self.x.reshape(n, 1), self.plant.param_vector.reshape(-1, 1), cfg, pk.smode, pk.spar,
             pk.dist, pk.ckind, pk.cpar, self.cst.reshape(1, -1), self.sst, self.hold, self.rng,
             self.metrics.reshape(L.M_SIZE, 1), self._ks, np.empty(0), np.empty((1, n)), nsteps,
-            False, False, log_t, log_x, log_y, log_u, log_m,
+            False, False, log_t, log_x, log_y, log_u, log_m, np.empty(0, dtype=bool),
         )
         self.k += nlog
         self.stopped = bool(stopped)

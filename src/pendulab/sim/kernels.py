@@ -175,7 +175,7 @@ def init(X, cfg, smode, spar, dist, CST, cst0, SST, HOLD, RNG, M, KS, seeds, mas
 
 @njit(cache=True, error_model="numpy", nogil=True)
 def advance(X, PAR, cfg, smode, spar, dist, ckind, cpar, CST, SST, HOLD, RNG, M, KS, UEXT, Y,
-            nsteps, last, split, log_t, log_x, log_y, log_u, log_mode):
+            nsteps, last, split, log_t, log_x, log_y, log_u, log_mode, active):
     """Advance every lane from its control step KS[j] by nsteps samples (state kept in X, CST,
     SST, HOLD, RNG, M; KS[j] becomes the next step), logging lane 0 every cfg[LOG_EVERY] into
     the log arrays (size 0: no log); if `last`, step KS[j] + nsteps is the final sample
@@ -184,6 +184,8 @@ def advance(X, PAR, cfg, smode, spar, dist, ckind, cpar, CST, SST, HOLD, RNG, M,
     the controller's.  Y[j] gets lane j's last measurement.  With `split` (the environments'
     step), the first sample is not measured again (Y holds its measurement) and the sample after
     the last is measured only -- disturbances, sensors -- for the next call to control.
+    ``active`` of size w: only the lanes j with active[j] run, the others are not touched (an
+    environment's autoreset measures its new episodes so); size 0: every lane.
     Returns (samples logged, lanes stopped).
 
     The plant is integrated with fixed-step RK4 (cfg[NSUB] steps per control period), the
@@ -199,6 +201,13 @@ def advance(X, PAR, cfg, smode, spar, dist, ckind, cpar, CST, SST, HOLD, RNG, M,
     XD = np.empty((NX, w))
     U = np.empty((1, w))
     stop = np.zeros(w, dtype=np.bool_)
+    masked = active.size == w
+    nrun = w
+    if masked:
+        for j in range(w):
+            if not active[j]:
+                stop[j] = True
+                nrun -= 1
     xs = np.empty(NX)
     xds = np.empty(NX)
     ys = np.empty(NX)
@@ -349,7 +358,7 @@ def advance(X, PAR, cfg, smode, spar, dist, ckind, cpar, CST, SST, HOLD, RNG, M,
             if stop[j]:
                 nstop += 1
                 KS[j] = k + 1
-        if s == nsteps or nstop == w:
+        if s == nsteps or nstop == nrun:
             break
         for sub in range(nsub):
             for j in range(w):
@@ -358,6 +367,8 @@ def advance(X, PAR, cfg, smode, spar, dist, ckind, cpar, CST, SST, HOLD, RNG, M,
             rk4_lanes(X, U, PAR, h, K1, K2, K3, K4, TMP, stop)
     done = nsteps + 1 if last else nsteps
     for j in range(w):
+        if masked and not active[j]:
+            continue
         if not stop[j]:
             KS[j] += done
         M[M_SATFRAC, j] = HOLD[H_NSAT, j] / max(M[M_STEPS, j] + 1.0, 1.0)
@@ -384,7 +395,7 @@ def run(x, par, cfg, smode, spar, dist, ckind, cpar, cst, log_t, log_x, log_y, l
     nsteps = int(np.round(cfg[T_FINAL] / cfg[TS]))
     nlog, _ = advance(X, par.reshape((par.size, 1)), cfg, smode, spar, dist, ckind, cpar, CST, SST,
                       HOLD, RNG, M, KS, np.empty(0), np.empty((1, NX)), nsteps, True, False, log_t,
-                      log_x, log_y, log_u, log_mode)
+                      log_x, log_y, log_u, log_mode, np.empty(0, dtype=np.bool_))
     return nlog
 
 
@@ -398,9 +409,10 @@ def init_chunks(XB, cfg, smode, spar, dist, CSTB, cst0, SSTB, HOLDB, RNGB, MB, K
 
 @njit(cache=True, error_model="numpy", nogil=True, parallel=True)
 def advance_chunks(XB, PB, cfg, smode, spar, dist, ckind, cpar, CSTB, SSTB, HOLDB, RNGB, MB, KSB,
-                   UEXTB, YB, nsteps, last, split):
+                   UEXTB, YB, nsteps, last, split, ACTB):
     """:func:`advance` on every chunk of (chunks, ..., LANES) arrays, chunks in parallel
-    (UEXTB of shape (chunks, 0): no external commands).  Returns the lanes stopped."""
+    (UEXTB of shape (chunks, 0): no external commands; ACTB of shape (chunks, 0): every lane
+    active, else the lanes that run).  Returns the lanes stopped."""
     nch = XB.shape[0]
     stopped = np.zeros(nch, dtype=np.int64)
     e = np.empty(0)
@@ -409,7 +421,7 @@ def advance_chunks(XB, PB, cfg, smode, spar, dist, ckind, cpar, CSTB, SSTB, HOLD
     for c in prange(nch):
         _, ns = advance(XB[c], PB[c], cfg, smode, spar, dist, ckind, cpar, CSTB[c], SSTB[c],
                         HOLDB[c], RNGB[c], MB[c], KSB[c], UEXTB[c], YB[c], nsteps, last, split, e, e2,
-                        e2, e3, e)
+                        e2, e3, e, ACTB[c])
         stopped[c] = ns
     return stopped.sum()
 
@@ -436,7 +448,8 @@ def run_batch(X0, PAR, cfg, smode, spar, dist, ckind, cpar, cst0, seed0, out):
     init_chunks(XB, cfg, smode, spar, dist, CSTB, cst0, SSTB, HOLDB, RNGB, MB, KSB, seeds, mask)
     nsteps = int(np.round(cfg[T_FINAL] / cfg[TS]))
     advance_chunks(XB, PB, cfg, smode, spar, dist, ckind, cpar, CSTB, SSTB, HOLDB, RNGB, MB, KSB,
-                   np.empty((nch, 0)), np.empty((nch, LANES, NX)), nsteps, True, False)
+                   np.empty((nch, 0)), np.empty((nch, LANES, NX)), nsteps, True, False,
+                   np.empty((nch, 0), dtype=np.bool_))
     out[:] = MB.transpose(0, 2, 1).reshape(nch * LANES, M_SIZE)[:ntr]
 '''
 
