@@ -1,5 +1,6 @@
-"""Independent Modbus peers: Node's modbus-serial (npm) over TCP, mbpoll on the 001 map and the
-swapped word order, and mbpoll as a Modbus RTU master through a socat pseudo-terminal pair."""
+"""Independent Modbus peers: Node's modbus-serial (npm) over TCP and over RTU (its serialport
+package on a socat pseudo-terminal pair), mbpoll on the 001 map and the swapped word order, and
+mbpoll as a Modbus RTU master through a pty pair."""
 
 from __future__ import annotations
 
@@ -45,8 +46,9 @@ def _serve(**loop_kw):
     return st
 
 
-def _node(modules: Path, port: int, layout: str) -> dict:
-    r = subprocess.run(["node", str(HERE / "peers" / "modbus_serial_client.js"), str(port), layout],
+def _node(modules: Path, where: int | str, layout: str) -> dict:
+    """Run the modbus-serial client against a TCP port or ``"rtu:DEVICE"``."""
+    r = subprocess.run(["node", str(HERE / "peers" / "modbus_serial_client.js"), str(where), layout],
                        capture_output=True, text=True, timeout=60,
                        env={**os.environ, "NODE_PATH": str(modules)})
     assert r.returncode == 0, r.stdout + r.stderr
@@ -61,6 +63,10 @@ def test_modbus_serial_reads_writes_and_sees_spec_exceptions(modbus_serial):
     finally:
         st.stop()
     print("MODBUS-SERIAL", json.dumps(out))
+    _check_float_map(out, k_loop)
+
+
+def _check_float_map(out: dict, k_loop: list) -> None:
     assert out["t"] > 0 and abs(out["angle_deg"]) < 45
     assert out["write"]["ok"] and out["K"] == NEW_K and k_loop == NEW_K
     # (FC17 is checked byte by byte in test_modbus.py: modbus-serial's reportServerID never calls
@@ -69,6 +75,24 @@ def test_modbus_serial_reads_writes_and_sees_spec_exceptions(modbus_serial):
     assert codes == [3, 2, 1, 2]
     assert out["fc6_clear"]["ok"] and out["input"]["value"] == 2
     assert out["ident"]["ok"] and out["ident"]["value"]["0"] == "pendulab"
+
+
+def test_modbus_serial_over_rtu_through_a_pty_pair(modbus_serial, pty_pair):
+    """The same session as over TCP, with modbus-serial's own RTU framing and serialport."""
+    from pendulab.live.loop import LiveLoop
+    from pendulab.live.server import LiveServer, RtuPort, ServerThread
+
+    server_end, master_end, _ = pty_pair
+    lp = LiveLoop(scenario_001())
+    st = ServerThread(LiveServer(lp, modbus=None, http=None, rtu=RtuPort(server_end, 19200, "N"))).start()
+    try:
+        out = _node(modbus_serial, f"rtu:{master_end}", "float")
+        k_loop = st.call(lambda: list(lp.stepper.controller.stabilizer.K))
+    finally:
+        st.stop()
+    print("MODBUS-SERIAL RTU", json.dumps(out))
+    _check_float_map(out, k_loop)
+    assert any(e["source"] == "modbus-rtu" for e in lp.events)
 
 
 def test_modbus_serial_on_the_001_map(modbus_serial):

@@ -1,5 +1,6 @@
-// Node's modbus-serial as an independent Modbus TCP master (driven by tests/live/test_peers.py).
-// usage: node modbus_serial_client.js PORT float|001   -> one JSON object on stdout
+// Node's modbus-serial as an independent Modbus master (driven by tests/live/test_peers.py), over
+// TCP or, with rtu:DEVICE, over a serial line (its serialport package, 19200 baud 8N2).
+// usage: node modbus_serial_client.js PORT|rtu:DEVICE float|001   -> one JSON object on stdout
 "use strict";
 const ModbusRTU = require("modbus-serial");
 
@@ -16,10 +17,14 @@ function words(x) {
 }
 
 (async () => {
-  const port = Number(process.argv[2]);
+  const where = process.argv[2];
   const map = process.argv[3];
   const c = new ModbusRTU();
-  await c.connectTCP("127.0.0.1", { port });
+  if (where.startsWith("rtu:")) {
+    await c.connectRTUBuffered(where.slice(4), { baudRate: 19200, parity: "none", dataBits: 8, stopBits: 2 });
+  } else {
+    await c.connectTCP("127.0.0.1", { port: Number(where) });
+  }
   c.setID(1);
   c.setTimeout(2000);
   const out = { map };
