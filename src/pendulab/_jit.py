@@ -69,12 +69,52 @@ def kernel(*, inline: bool = False, nogil: bool = False) -> Callable[[F], F]:
     return deco
 
 
+def _c_fmod() -> Any:
+    """C's ``fmod`` for compiled code, called as a function the compiler cannot evaluate ahead.
+
+    Python's ``%`` on floats compiles to LLVM's ``frem``, which the optimizer treats as free of
+    side effects: in a loop it vectorizes across lanes it then evaluates ``fmod`` for every lane
+    and selects, although the wrap below needs it only for an angle outside [-pi, pi) (measured:
+    ~10 ns a lane instead of ~1 ns).  A call to the C library's ``fmod`` (same exact remainder)
+    stays behind its branch.  Without numba: :func:`math.fmod`, the same C function.
+    """
+    if _njit is None:  # pragma: no cover
+        return math.fmod
+    import llvmlite.ir as ir
+    from numba.core import cgutils, types
+    from numba.extending import intrinsic
+
+    @intrinsic
+    def c_fmod(typingctx: Any, x: Any, y: Any) -> Any:
+        sig = types.float64(types.float64, types.float64)
+
+        def codegen(context: Any, builder: Any, signature: Any, args: Any) -> Any:
+            fnty = ir.FunctionType(ir.DoubleType(), [ir.DoubleType(), ir.DoubleType()])
+            return builder.call(cgutils.get_or_insert_function(builder.module, fnty, "fmod"), args)
+
+        return sig, codegen
+
+    return c_fmod
+
+
+_fmod = _c_fmod()
+
+
 @kernel(inline=True)
 def wrap(a: float) -> float:
-    """Angle wrapped to [-pi, pi) (001 eq. 23: the pendulum is caught from either side)."""
+    """Angle wrapped to [-pi, pi) (001 eq. 23: the pendulum is caught from either side).
+
+    Python's ``(a + pi) % (2 pi) - pi``, bit for bit (``fmod``, then the sign of the divisor).
+    """
     if -math.pi <= a < math.pi:  # the common case, without the floating-point modulo
         return a
-    return (a + math.pi) % (2.0 * math.pi) - math.pi
+    m = _fmod(a + math.pi, 2.0 * math.pi)
+    if m != 0.0:
+        if m < 0.0:
+            m += 2.0 * math.pi
+    else:
+        m = 0.0
+    return m - math.pi
 
 
 @kernel(inline=True)
