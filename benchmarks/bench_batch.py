@@ -196,8 +196,9 @@ def bench_vector_env(num_envs: int = 1024, steps: int = 300) -> dict:
             "engine_step_only_over_cartpolevectorenv": floor / res["gymnasium_CartPoleVectorEnv"],
             "theta_error_rad_by_substeps": err,
             "note": "pendulab: 50 Hz control, 4 RK4 steps of the Lagrangian cart-pole per env step, "
-                    "actuator model, compiled reward/termination, autoreset of the ended lanes only; CartPoleVectorEnv: one Euler step "
-                    "of the simplified cart-pole, discrete force"}
+                    "actuator model, compiled reward/termination, autoreset of the ended lanes "
+                    "only; CartPoleVectorEnv: one Euler step of the simplified cart-pole, discrete "
+                    "force"}
 
 
 def _substep_error() -> dict:
