@@ -110,7 +110,7 @@ def main() -> int:
         "problem": {"records": 6, "samples": 60_000, "rate_hz": 1000, "truth": TRUTH},
         "warm_s": timings,
         "friction_first_call_in_a_fresh_process_s": first,
-        "target_s": 2.0,
+        "target_warm_s": 2.0,  # the target: each command in a warm process
         "friction_result": {k: {"value": rep[k], "interval95": rep["intervals"].get(k)}
                             for k in TRUTH},
         "friction_law": rep["damping"]["law"],

@@ -22,21 +22,12 @@ with ``cache=True``: a second process loads them from disk instead of compiling.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
-from typing import Any
 
 import numpy as np
 
-_jit: Callable[[Callable[..., Any]], Callable[..., Any]]
-try:
-    from numba import njit
+from .._jit import kernel, sgn
 
-    _jit = njit(cache=True, nogil=True, error_model="numpy")
-except ImportError:  # pragma: no cover - numba is in the "sim" extra; pure Python still works
-
-    def _jit(f: Callable[..., Any]) -> Callable[..., Any]:
-        return f
-
+_jit = kernel(nogil=True)  # compiled with numba (the "sim" extra), else plain Python
 
 __all__ = ["NCOL", "simulate", "normal_equations"]
 
@@ -154,15 +145,6 @@ def _nsub(dt: float, hmax: float) -> int:
 
 
 @_jit
-def _sign0(om: float) -> float:
-    if om > 0.0:
-        return 1.0
-    if om < 0.0:
-        return -1.0
-    return 0.0
-
-
-@_jit
 def simulate(
     t: np.ndarray, starts: np.ndarray, stops: np.ndarray, x0: np.ndarray, p: np.ndarray, hmax: float,
     th_out: np.ndarray, om_out: np.ndarray,
@@ -177,7 +159,7 @@ def simulate(
         i0, i1 = starts[g], stops[g]
         z[0] = x0[g, 0]
         z[1] = x0[g, 1]
-        s = _sign0(z[1])
+        s = sgn(z[1])
         th_out[i0] = z[0]
         om_out[i0] = z[1]
         for k in range(i0, i1 - 1):
@@ -210,7 +192,7 @@ def normal_equations(
         z[1] = x0[g, 1]
         z[2 + 4] = 1.0  # ∂θ/∂θ0
         z[2 + NCOL + 5] = 1.0  # ∂θ̇/∂θ̇0
-        s = _sign0(z[1])
+        s = sgn(z[1])
         for u in range(NCOL):
             b[g, u] = 0.0
             for v in range(NCOL):
