@@ -212,3 +212,20 @@ def test_step_skips_lanes_bit_for_bit():
         np.testing.assert_array_equal(a_part[skipped], a_before[skipped], err_msg=nm)
         np.testing.assert_array_equal(a_part[~skipped], a_full[~skipped], err_msg=nm)
     assert not np.array_equal(full["XB"], b0["XB"])  # the step did something
+
+
+def test_non_finite_action_is_refused():
+    """A NaN or infinite action is refused with a ParameterError naming the environment, and
+    the environments are left as they were (no NaN state, reward or observation)."""
+    v = PendulabVectorEnv("pendulab/Furuta-SwingUp-v0", num_envs=3)
+    v.reset(seed=0)
+    before = v._lanes.XB.copy()
+    from pendulab.errors import ParameterError
+
+    with pytest.raises(ParameterError, match=r"environment\(s\) \[2\]"):
+        v.step(np.array([[0.5], [-1.0], [np.nan]], np.float32))
+    np.testing.assert_array_equal(v._lanes.XB, before)
+    env = gym.make("pendulab/CartPole-Balance-v0")
+    env.reset(seed=0)
+    with pytest.raises(ParameterError, match="not finite"):
+        env.step(np.array([np.inf], np.float32))

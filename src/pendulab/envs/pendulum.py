@@ -156,8 +156,14 @@ class _Lanes:
 
     def step(self, u: np.ndarray, skip: np.ndarray | None = None) -> None:
         """Apply actions ``u`` (n,), commands in units of ``u_max``, for one control period;
-        then measure.  The lanes where ``skip`` (n bools) are left as they are."""
-        self.UB.reshape(-1)[: self.n] = np.asarray(u, dtype=float) * self.task.u_max
+        then measure.  The lanes where ``skip`` (n bools) are left as they are.  A non-finite
+        action is refused (it would make the state, the reward and the learner's data NaN)."""
+        u = np.asarray(u, dtype=float)
+        if not np.isfinite(u).all():
+            bad = np.flatnonzero(~np.isfinite(u.reshape(-1)))
+            raise ParameterError(f"action: not finite for environment(s) {bad[:5].tolist()} "
+                                 f"({u.reshape(-1)[bad[0]]!r}); actions are commands in [-1, 1]")
+        self.UB.reshape(-1)[: self.n] = u * self.task.u_max
         if skip is None or not skip.any():
             self._advance(1, self.all)
             return
